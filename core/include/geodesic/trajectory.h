@@ -1,0 +1,47 @@
+#pragma once
+// Trajectory samples and sampling plans shared by the shooting and two-point solvers.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geodesic/metric.h"
+#include "geodesic/status.h"
+
+namespace geodesic {
+
+class Robot;
+
+/// One sample of a trajectory.
+struct Sample {
+  double t = 0.0;
+  VectorXd q;             ///< configuration, dim n
+  VectorXd qd;            ///< velocity dq/dt, dim n
+  double speed_sq = 0.0;  ///< q̇ᵀ g(q) q̇, the (squared) metric speed; constant along a geodesic
+  Eigen::Vector3d ee = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  ///< end-effector position when a robot is known (AttachEndEffector), NaN otherwise
+};
+
+/// Where to sample over [0, T]: either `count` equally spaced times including both ends
+/// (count >= 2), or every `step` seconds from 0 (the last sample is at T, possibly closer).
+/// Exactly one of count > 0 or step > 0 must be set.
+struct Sampling {
+  int count = 0;
+  double step = 0.0;
+
+  static Sampling Count(int n) { return Sampling{n, 0.0}; }
+  static Sampling Step(double h) { return Sampling{0, h}; }
+
+  /// Upper bound on samples accepted by Times() (a request cap; the server may set lower).
+  static constexpr long kMaxSamples = 1'000'000;
+
+  /// Validates against span T > 0; names "sampling.count" / "sampling.step".
+  Status Validate(double t_final, const std::string& prefix = "sampling") const;
+  /// The sample times, increasing, first 0 and last t_final. Requires Validate() OK.
+  std::vector<double> Times(double t_final) const;
+};
+
+/// Fills Sample::ee from the robot's forward kinematics.
+void AttachEndEffector(const Robot& robot, std::vector<Sample>* samples);
+
+}  // namespace geodesic

@@ -1,0 +1,111 @@
+#pragma once
+// Two-point geodesics: the shortest path between q0 and q1 under a metric, as the minimizer of
+// the discretized curve energy (midpoint rule, second order), solved by Ipopt with exact
+// gradient and block-tridiagonal Hessian, then polished by Newton shooting to full precision.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geodesic/baseline.h"
+#include "geodesic/metric.h"
+#include "geodesic/robot.h"
+#include "geodesic/status.h"
+#include "geodesic/stop.h"
+#include "geodesic/trajectory.h"
+
+namespace geodesic {
+
+/// A configuration pinned at an interior node.
+struct ViaPoint {
+  int node = 0;  ///< 1 .. nodes-1
+  VectorXd q;
+};
+
+struct TwoPointOptions {
+  int nodes = 64;  ///< N: number of segments; nodes q_0..q_N. 2 <= N <= kMaxNodes
+  static constexpr int kMaxNodes = 100'000;
+  /// Hard bounds on every node. Empty vectors mean unbounded; periodic joints may be wrapped.
+  std::optional<JointLimits> limits;
+  std::vector<ViaPoint> vias;
+  /// Optional initial guess: nodes+1 configurations (first and last must equal q0, q1).
+  std::vector<VectorXd> initial_guess;
+  double tolerance = 1e-10;   ///< Ipopt tol (scaled NLP error)
+  int max_iterations = 200;   ///< Ipopt max_iter
+  bool polish = true;         ///< Newton shooting refinement when no bound is active
+  double polish_tolerance = 1e-10;  ///< endpoint residual target for the polish
+  bool try_wraparound = true; ///< consider q1 + 2πk for periodic joints
+  const StopSignal* stop = nullptr;
+
+  Status Validate(int n) const;  ///< names "options.nodes", "options.vias[2].node", ...
+};
+
+enum class TwoPointOutcome {
+  kConverged,
+  kIterationLimit,
+  kInfeasible,
+  kCancelled,
+  kDeadline,
+  kNumericalFailure,
+};
+const char* TwoPointOutcomeName(TwoPointOutcome outcome);
+
+/// One Ipopt iteration, for progress reporting.
+struct SolverProgress {
+  int iteration = 0;
+  double objective = 0.0;
+  double inf_pr = 0.0;
+  double inf_du = 0.0;
+};
+using ProgressCallback = std::function<void(const SolverProgress&)>;
+
+struct TwoPointTimings {
+  double setup_s = 0.0, ipopt_s = 0.0, polish_s = 0.0, total_s = 0.0;
+};
+
+struct TwoPointResult {
+  TwoPointOutcome outcome = TwoPointOutcome::kNumericalFailure;
+  std::string message;
+  int ipopt_status = 0;          ///< Ipopt::ApplicationReturnStatus value
+  std::string ipopt_status_name; ///< e.g. "Solve_Succeeded"
+  int iterations = 0;            ///< Ipopt iterations
+  std::vector<VectorXd> nodes;   ///< q_0 .. q_N of the discrete solution (after polish: resampled)
+  VectorXd q1_target;            ///< the target actually reached (q1 + 2πk after wrap-around)
+  std::vector<int> wrap;         ///< k per joint (0 when not wrapped)
+  double length = std::numeric_limits<double>::quiet_NaN();   ///< ∫ √(q'ᵀ g q') ds
+  double energy = std::numeric_limits<double>::quiet_NaN();   ///< ½ ∫ q'ᵀ g q' ds, s in [0,1]
+  double endpoint_residual = std::numeric_limits<double>::quiet_NaN();
+  VectorXd v0;                   ///< dq/ds at s = 0 (s in [0, 1])
+  bool polished = false;         ///< the polish ran
+  bool polish_succeeded = false; ///< ... and reached polish_tolerance
+  bool constrained = false;      ///< a joint bound is active at the solution
+  int polish_iterations = 0;
+  /// When not polished: estimate of the discretization error of the nodes (N vs N/2).
+  double discretization_error = std::numeric_limits<double>::quiet_NaN();
+  BaselineResult baseline;       ///< joint interpolation q0 -> q1_target under the same metric
+  TwoPointTimings timings;
+};
+
+/// Validates the input and returns an error Status for bad input (sizes, NaN, q0/q1 outside the
+/// limits, N out of range, singular metric at an endpoint). Otherwise solves and reports the
+/// outcome in the result; an unconverged answer is flagged, never passed off as a geodesic.
+/// Thread-safe: concurrent calls are allowed (Ipopt/MUMPS sections are serialized internally).
+StatusOr<TwoPointResult> SolveTwoPoint(const Metric& metric, const VectorRef& q0,
+                                       const VectorRef& q1, const TwoPointOptions& options,
+                                       const ProgressCallback& progress = {});
+
+/// Time scaling of a two-point solution: total duration, or constant metric speed √(q̇ᵀgq̇).
+struct TimeScaling {
+  double duration = 0.0;      ///< seconds, > 0; or
+  double metric_speed = 0.0;  ///< > 0; duration = length / metric_speed
+  Status Validate() const;
+};
+
+/// Samples the solved geodesic in time: q(t) = q(s = t/T), q̇ = q'(s)/T. Uses the exact
+/// geodesic (shooting from v0) when polished, otherwise interpolates the nodes.
+StatusOr<std::vector<Sample>> SampleTwoPoint(const Metric& metric, const TwoPointResult& result,
+                                             const VectorRef& q0, const TimeScaling& scaling,
+                                             const Sampling& sampling);
+
+}  // namespace geodesic
