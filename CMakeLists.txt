@@ -9,6 +9,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+find_program(GEODESIC_CCACHE ccache)
+if(GEODESIC_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${GEODESIC_CCACHE})
+endif()
+
 # GEODESIC_SANITIZE: "" (off), "address" (ASan + UBSan) or "thread" (TSan).
 set(GEODESIC_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread'")
 option(GEODESIC_BUILD_SERVICE "Build proto/, server/ and client/ (needs gRPC)" ON)
