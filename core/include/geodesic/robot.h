@@ -56,6 +56,10 @@ class Robot {
   virtual void KineticMetric(const VectorRef& q, int order, MetricEval* out) const = 0;
   /// Highest exact derivative order of the two metric evaluations.
   virtual int max_metric_order() const { return 2; }
+  /// c·G(q) + d·M(q) and derivatives up to `order` (<= 2). The default evaluates both metrics
+  /// (the second into thread-local scratch) and adds them; subclasses may fuse the two passes.
+  virtual void CombinedMetric(const VectorRef& q, double c, double d, int order,
+                              MetricEval* out) const;
 };
 
 using RobotPtr = std::shared_ptr<const Robot>;
@@ -64,8 +68,12 @@ using RobotPtr = std::shared_ptr<const Robot>;
 /// (the paper's model, Fig. 1 and 7). Joint angles are relative: link i points at θ_1 + … + θ_i.
 class PlanarArm final : public Robot {
  public:
-  /// Validates: n >= 1, lengths.size() == masses.size(), all finite and > 0. Errors name
-  /// "lengths[i]" / "masses[i]". Joints are periodic and unbounded unless limits are given.
+  /// Largest supported number of joints (scratch lives on the stack in the hot path).
+  static constexpr int kMaxJoints = 64;
+
+  /// Validates: 1 <= n <= kMaxJoints, lengths.size() == masses.size(), all finite and > 0.
+  /// Errors name "lengths[i]" / "masses[i]" (kInvalidArgument). Joints are periodic and
+  /// unbounded unless limits are given (validated with prefix "limits").
   static StatusOr<std::shared_ptr<const PlanarArm>> Create(std::string name,
                                                            std::vector<double> lengths,
                                                            std::vector<double> masses);
@@ -86,8 +94,13 @@ class PlanarArm final : public Robot {
   Eigen::Vector3d TipPosition(const VectorRef& q, int link) const;
   void ArcLengthMetric(const VectorRef& q, int order, MetricEval* out) const override;
   void KineticMetric(const VectorRef& q, int order, MetricEval* out) const override;
+  /// One fused pass with per-pair weights c + d·(tail mass).
+  void CombinedMetric(const VectorRef& q, double c, double d, int order,
+                      MetricEval* out) const override;
 
  private:
+  // g_ab = Σ_{j>=a, k>=b} w_max(j,k) l_j l_k cos(φ_j − φ_k) for the given weights w.
+  void WeightedMetric(const VectorRef& q, const double* weights, int order, MetricEval* out) const;
   PlanarArm(std::string name, std::vector<double> lengths, std::vector<double> masses,
             JointLimits limits);
   std::string name_;
@@ -113,6 +126,11 @@ struct MetricSpec {
 };
 
 /// Builds the metric for a robot. kCombined gives c·G + d·M (paper eq. 12–14).
+/// Errors: kInvalidArgument for a null robot ("robot") or an invalid spec ("metric.c", ...).
+/// An arc-length metric on a redundant robot (dof > task_dim) is constructible; its
+/// StructuralRankDeficiency() makes CheckPositiveDefinite (hence Shoot) fail with
+/// kFailedPrecondition, e.g. "arc-length metric of a planar 3-joint arm has rank 2 < 3; use the
+/// kinetic or combined metric". The same holds for kCombined with d = 0.
 StatusOr<MetricPtr> MakeRobotMetric(RobotPtr robot, const MetricSpec& spec);
 
 /// Verification manifolds with closed-form geodesics and distances.

@@ -1,0 +1,88 @@
+// The joint-interpolation baseline q(s) = q0 + s (q1 − q0) and its length and energy.
+
+#include "geodesic/baseline.h"
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "geodesic/robot.h"
+#include "geodesic/trajectory.h"
+
+namespace geodesic {
+
+namespace {
+
+// 5-point Gauss–Legendre rule on [−1, 1] (exact for polynomials of degree 9).
+constexpr std::array<double, 5> kGaussNodes = {-0.9061798459386640, -0.5384693101056831, 0.0,
+                                               0.5384693101056831, 0.9061798459386640};
+constexpr std::array<double, 5> kGaussWeights = {0.2369268850561891, 0.4786286704993665,
+                                                 0.5688888888888889, 0.4786286704993665,
+                                                 0.2369268850561891};
+constexpr int kMaxSegments = 1'000'000;
+
+}  // namespace
+
+StatusOr<BaselineResult> JointInterpolationBaseline(const Metric& metric, const VectorRef& q0,
+                                                    const VectorRef& q1, const Robot* robot,
+                                                    int samples, int segments) {
+  GEODESIC_RETURN_IF_ERROR(ValidateConfiguration(metric, q0, "q0"));
+  GEODESIC_RETURN_IF_ERROR(ValidateConfiguration(metric, q1, "q1"));
+  if (samples < 2) {
+    return InvalidArgumentError("samples", "must be >= 2, got " + std::to_string(samples));
+  }
+  if (samples > Sampling::kMaxSamples) {
+    return ResourceExhaustedError("samples", "at most " + std::to_string(Sampling::kMaxSamples) +
+                                                 ", got " + std::to_string(samples));
+  }
+  if (segments < 1 || segments > kMaxSegments) {
+    return InvalidArgumentError("segments", "must be in [1, " + std::to_string(kMaxSegments) +
+                                                "], got " + std::to_string(segments));
+  }
+  if (robot != nullptr && robot->dof() != metric.dim()) {
+    return InvalidArgumentError("robot", "has " + std::to_string(robot->dof()) +
+                                             " joints but the metric has dimension " +
+                                             std::to_string(metric.dim()));
+  }
+
+  const int n = metric.dim();
+  const VectorXd dq = q1 - q0;
+  MetricEval eval;
+  VectorXd q(n);
+  double length = 0.0, energy = 0.0;
+  const double panel = 1.0 / segments;
+  for (int p = 0; p < segments; ++p) {
+    const double mid = (p + 0.5) * panel;
+    for (size_t i = 0; i < kGaussNodes.size(); ++i) {
+      const double s = mid + 0.5 * panel * kGaussNodes[i];
+      q = q0 + s * dq;
+      eval.Resize(n, 0);
+      metric.Evaluate(q, 0, &eval);
+      // A PSD metric may round to a tiny negative quadratic form; it is a zero speed.
+      const double speed_sq = std::max(0.0, dq.dot(eval.g * dq));
+      const double w = 0.5 * panel * kGaussWeights[i];
+      length += w * std::sqrt(speed_sq);
+      energy += w * 0.5 * speed_sq;
+    }
+  }
+  if (!std::isfinite(length) || !std::isfinite(energy)) {
+    return FailedPreconditionError(
+        "q1", metric.Describe() + " is not finite along the joint interpolation");
+  }
+
+  BaselineResult result;
+  result.length = length;
+  result.energy = energy;
+  result.path.reserve(samples);
+  for (int i = 0; i < samples; ++i) {
+    const double s = static_cast<double>(i) / (samples - 1);
+    result.path.push_back(i + 1 == samples ? VectorXd(q1) : VectorXd(q0 + s * dq));
+  }
+  if (robot != nullptr) {
+    result.ee_path.reserve(samples);
+    for (const VectorXd& qi : result.path) result.ee_path.push_back(robot->EndEffectorPosition(qi));
+  }
+  return result;
+}
+
+}  // namespace geodesic
