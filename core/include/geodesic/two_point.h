@@ -31,11 +31,11 @@ struct TwoPointOptions {
   std::vector<ViaPoint> vias;
   /// Optional initial guess: nodes+1 configurations (first and last must equal q0, q1).
   std::vector<VectorXd> initial_guess;
-  double tolerance = 1e-10;   ///< Ipopt tol (scaled NLP error)
-  int max_iterations = 200;   ///< Ipopt max_iter
-  bool polish = true;         ///< Newton shooting refinement when no bound is active
+  double tolerance = 1e-10;         ///< Ipopt tol (scaled NLP error)
+  int max_iterations = 200;         ///< Ipopt max_iter
+  bool polish = true;               ///< Newton shooting refinement when no bound is active
   double polish_tolerance = 1e-10;  ///< endpoint residual target for the polish
-  bool try_wraparound = true; ///< consider q1 + 2πk for periodic joints
+  bool try_wraparound = true;       ///< consider q1 + 2πk for periodic joints
   const StopSignal* stop = nullptr;
 
   Status Validate(int n) const;  ///< names "options.nodes", "options.vias[2].node", ...
@@ -60,30 +60,35 @@ struct SolverProgress {
 };
 using ProgressCallback = std::function<void(const SolverProgress&)>;
 
+/// Wall-clock seconds. ipopt_s covers OptimizeTNLP (it includes metric_s, the time spent in the
+/// energy/gradient/Hessian callbacks, and excludes ipopt_wait_s, the time waiting for the
+/// process-wide Ipopt lock). All but total_s are those of the chosen wrap-around candidate;
+/// total_s is the whole call (every candidate, the error estimate and the baseline).
 struct TwoPointTimings {
   double setup_s = 0.0, ipopt_s = 0.0, polish_s = 0.0, total_s = 0.0;
+  double ipopt_wait_s = 0.0, metric_s = 0.0;
 };
 
 struct TwoPointResult {
   TwoPointOutcome outcome = TwoPointOutcome::kNumericalFailure;
   std::string message;
-  int ipopt_status = 0;          ///< Ipopt::ApplicationReturnStatus value
-  std::string ipopt_status_name; ///< e.g. "Solve_Succeeded"
-  int iterations = 0;            ///< Ipopt iterations
-  std::vector<VectorXd> nodes;   ///< q_0 .. q_N of the discrete solution (after polish: resampled)
-  VectorXd q1_target;            ///< the target actually reached (q1 + 2πk after wrap-around)
-  std::vector<int> wrap;         ///< k per joint (0 when not wrapped)
-  double length = std::numeric_limits<double>::quiet_NaN();   ///< ∫ √(q'ᵀ g q') ds
-  double energy = std::numeric_limits<double>::quiet_NaN();   ///< ½ ∫ q'ᵀ g q' ds, s in [0,1]
+  int ipopt_status = 0;           ///< Ipopt::ApplicationReturnStatus value
+  std::string ipopt_status_name;  ///< e.g. "Solve_Succeeded"
+  int iterations = 0;             ///< Ipopt iterations
+  std::vector<VectorXd> nodes;    ///< q_0 .. q_N of the discrete solution (after polish: resampled)
+  VectorXd q1_target;             ///< the target actually reached (q1 + 2πk after wrap-around)
+  std::vector<int> wrap;          ///< k per joint (0 when not wrapped)
+  double length = std::numeric_limits<double>::quiet_NaN();  ///< ∫ √(q'ᵀ g q') ds
+  double energy = std::numeric_limits<double>::quiet_NaN();  ///< ½ ∫ q'ᵀ g q' ds, s in [0,1]
   double endpoint_residual = std::numeric_limits<double>::quiet_NaN();
-  VectorXd v0;                   ///< dq/ds at s = 0 (s in [0, 1])
-  bool polished = false;         ///< the polish ran
-  bool polish_succeeded = false; ///< ... and reached polish_tolerance
-  bool constrained = false;      ///< a joint bound is active at the solution
+  VectorXd v0;                    ///< dq/ds at s = 0 (s in [0, 1])
+  bool polished = false;          ///< the polish ran
+  bool polish_succeeded = false;  ///< ... and reached polish_tolerance
+  bool constrained = false;       ///< a joint bound is active at the solution
   int polish_iterations = 0;
   /// When not polished: estimate of the discretization error of the nodes (N vs N/2).
   double discretization_error = std::numeric_limits<double>::quiet_NaN();
-  BaselineResult baseline;       ///< joint interpolation q0 -> q1_target under the same metric
+  BaselineResult baseline;  ///< joint interpolation q0 -> q1_target under the same metric
   TwoPointTimings timings;
 };
 

@@ -1,0 +1,380 @@
+// Ipopt back end of the two-point solver; see two_point_ipopt_internal.h.
+
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <regex>
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include "two_point_energy_internal.h"
+#include "two_point_ipopt_internal.h"
+
+namespace geodesic::internal {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Ipopt::Index;
+using Ipopt::Number;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// Never destroyed: thread-local application holders lock it during their own destruction at
+// thread exit, which may come after static destructors of other translation units.
+std::mutex& IpoptMutex() {
+  static auto* mutex = new std::mutex;
+  return *mutex;
+}
+
+// One IpoptApplication per thread, reused across solves: constructing one registers several
+// hundred options (a measurable share of a small solve). Its algorithm object owns a MUMPS
+// instance, so it is released under the Ipopt lock.
+class ThreadApplication {
+ public:
+  ~ThreadApplication() { Release(&app_); }
+
+  Ipopt::SmartPtr<Ipopt::IpoptApplication>& Get() {
+    if (Ipopt::IsNull(app_)) app_ = NewApplication();
+    return app_;
+  }
+
+  static Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication() {
+    // No console journal: Ipopt prints nothing to stdout, whatever the options say.
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
+        new Ipopt::IpoptApplication(/*create_console_out=*/false);
+    app->RethrowNonIpoptException(false);
+    app->Options()->SetIntegerValue("print_level", 0);
+    app->Options()->SetStringValue("sb", "yes");
+    app->Initialize("");  // a bare Initialize() would read ./ipopt.opt
+    return app;
+  }
+
+  static void Release(Ipopt::SmartPtr<Ipopt::IpoptApplication>* app) {
+    if (Ipopt::IsNull(*app)) return;
+    std::lock_guard<std::mutex> lock(IpoptMutex());
+    *app = nullptr;
+  }
+
+ private:
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+};
+
+// Collects Ipopt's journal output in a string (derivative checker reports).
+class StringJournal : public Ipopt::Journal {
+ public:
+  explicit StringJournal(Ipopt::EJournalLevel level) : Journal("geodesic-string", level) {}
+  std::string text;
+
+ protected:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override {
+    text += str;
+  }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format,
+                  va_list ap) override {
+    char buffer[1024];
+    va_list copy;
+    va_copy(copy, ap);
+    const int len = std::vsnprintf(buffer, sizeof(buffer), format, copy);
+    va_end(copy);
+    if (len < 0) return;
+    if (static_cast<size_t>(len) < sizeof(buffer)) {
+      text.append(buffer, static_cast<size_t>(len));
+    } else {
+      std::string big(static_cast<size_t>(len) + 1, '\0');
+      std::vsnprintf(big.data(), big.size(), format, ap);
+      big.resize(static_cast<size_t>(len));
+      text += big;
+    }
+  }
+  void FlushBufferImpl() override {}
+};
+
+class EnergyNlp : public Ipopt::TNLP {
+ public:
+  EnergyNlp(const EnergyProblem& problem, const IpoptSettings& settings, IpoptRun* run)
+      : p_(problem),
+        s_(settings),
+        run_(run),
+        n_(problem.metric->dim()),
+        interior_(problem.segments - 1),
+        energy_(*problem.metric, problem.segments) {
+    full_.resize((p_.segments + 1) * n_);
+    full_.head(n_) = p_.q0;
+    full_.tail(n_) = p_.q1;
+    fixed_.assign(static_cast<size_t>(p_.segments + 1), nullptr);
+    for (const ViaPoint& via : p_.vias) fixed_[static_cast<size_t>(via.node)] = &via.q;
+  }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = interior_ * n_;
+    m = 0;
+    nnz_jac_g = 0;
+    nnz_h_lag = interior_ * n_ * (n_ + 1) / 2 + std::max(0, interior_ - 1) * n_ * n_;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index, Number*, Number*) override {
+    for (Index v = 0; v < n; ++v) {
+      const int node = v / n_ + 1, joint = v % n_;
+      if (const VectorXd* q = fixed_[static_cast<size_t>(node)]) {
+        x_l[v] = x_u[v] = (*q)[joint];
+      } else {
+        x_l[v] = std::isfinite(p_.lower[joint]) ? p_.lower[joint] : -2e19;
+        x_u[v] = std::isfinite(p_.upper[joint]) ? p_.upper[joint] : 2e19;
+      }
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
+                          bool init_lambda, Number*) override {
+    if (!init_x || init_z || init_lambda) return false;
+    for (Index v = 0; v < n; ++v) x[v] = p_.start[static_cast<size_t>(v / n_ + 1)][v % n_];
+    return true;
+  }
+
+  bool eval_f(Index, const Number* x, bool new_x, Number& obj_value) override {
+    const auto t0 = Clock::now();
+    Update(x, new_x);
+    obj_value = energy_.Energy();
+    run_->callbacks_s += Seconds(t0, Clock::now());
+    return std::isfinite(obj_value);
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool new_x, Number* grad_f) override {
+    const auto t0 = Clock::now();
+    Update(x, new_x);
+    energy_.Gradient(&grad_);
+    Eigen::Map<Eigen::VectorXd>(grad_f, n) = grad_.segment(n_, n);
+    run_->callbacks_s += Seconds(t0, Clock::now());
+    return grad_.allFinite();
+  }
+
+  bool eval_g(Index, const Number*, bool, Index, Number*) override { return true; }
+  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index*, Index*, Number*) override {
+    return true;
+  }
+
+  // Lower triangle, node by node: the diagonal block of node k, then the block coupling node k
+  // (columns) with node k+1 (rows).
+  bool eval_h(Index, const Number* x, bool new_x, Number obj_factor, Index, const Number*, bool,
+              Index, Index* rows, Index* cols, Number* values) override {
+    const auto t0 = Clock::now();
+    Index e = 0;
+    if (values == nullptr) {
+      for (int k = 0; k < interior_; ++k) {
+        for (int i = 0; i < n_; ++i) {
+          for (int j = 0; j <= i; ++j, ++e) rows[e] = k * n_ + i, cols[e] = k * n_ + j;
+        }
+        if (k + 1 < interior_) {
+          for (int i = 0; i < n_; ++i) {
+            for (int j = 0; j < n_; ++j, ++e) rows[e] = (k + 1) * n_ + i, cols[e] = k * n_ + j;
+          }
+        }
+      }
+      return true;
+    }
+    Update(x, new_x);
+    const std::vector<SegmentHessian>& h = energy_.Hessian();
+    for (int k = 0; k < interior_; ++k) {
+      // Interior node k+1 is the end b of segment k and the start a of segment k+1.
+      const Eigen::MatrixXd& bb = h[static_cast<size_t>(k)].bb;
+      const Eigen::MatrixXd& aa = h[static_cast<size_t>(k + 1)].aa;
+      for (int i = 0; i < n_; ++i) {
+        for (int j = 0; j <= i; ++j, ++e) values[e] = obj_factor * (bb(i, j) + aa(i, j));
+      }
+      if (k + 1 < interior_) {
+        const Eigen::MatrixXd& ba = h[static_cast<size_t>(k + 1)].ba;
+        for (int i = 0; i < n_; ++i) {
+          for (int j = 0; j < n_; ++j, ++e) values[e] = obj_factor * ba(i, j);
+        }
+      }
+    }
+    run_->callbacks_s += Seconds(t0, Clock::now());
+    return std::isfinite(values[0]);
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr,
+                             Number inf_du, Number, Number, Number, Number, Number, Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    run_->iterations = iter;
+    if (s_.progress != nullptr && *s_.progress) {
+      (*s_.progress)(SolverProgress{iter, obj_value, inf_pr, inf_du});
+    }
+    if (s_.stop != nullptr) {
+      run_->stop_reason = s_.stop->Check();
+      if (run_->stop_reason != StopReason::kNone) return false;
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number obj_value,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    run_->nodes.assign(static_cast<size_t>(p_.segments + 1), Eigen::VectorXd());
+    run_->nodes.front() = p_.q0;
+    run_->nodes.back() = p_.q1;
+    for (int k = 1; k < p_.segments; ++k) {
+      run_->nodes[static_cast<size_t>(k)] = Eigen::Map<const Eigen::VectorXd>(x + (k - 1) * n_, n_);
+    }
+    run_->energy = obj_value;
+    bool active = false;
+    for (Index v = 0; v < n && !active; ++v) {
+      const int node = v / n_ + 1, joint = v % n_;
+      if (fixed_[static_cast<size_t>(node)] != nullptr) continue;
+      const double lo = p_.lower[joint], hi = p_.upper[joint];
+      if (std::isfinite(lo) && x[v] - lo <= 1e-7 * (1.0 + std::abs(lo))) active = true;
+      if (std::isfinite(hi) && hi - x[v] <= 1e-7 * (1.0 + std::abs(hi))) active = true;
+    }
+    run_->bound_active = active;
+    run_->metric_evaluations = energy_.metric_evaluations();
+  }
+
+ private:
+  // Ipopt's new_x flag is not trusted (the derivative checker evaluates at perturbed points
+  // between calls at the same x): the nodes are compared, which costs little next to a metric
+  // evaluation.
+  void Update(const Number* x, bool) {
+    const Eigen::Map<const Eigen::VectorXd> xv(x, interior_ * n_);
+    if (initialized_ && full_.segment(n_, interior_ * n_) == xv) return;
+    full_.segment(n_, interior_ * n_) = xv;
+    energy_.SetNodes(full_);
+    initialized_ = true;
+  }
+
+  const EnergyProblem& p_;
+  const IpoptSettings& s_;
+  IpoptRun* run_;
+  int n_;
+  int interior_;
+  DiscreteEnergy energy_;
+  std::vector<const VectorXd*> fixed_;
+  Eigen::VectorXd full_, grad_;
+  bool initialized_ = false;
+};
+
+void SetOptions(Ipopt::OptionsList& o, const EnergyProblem& problem,
+                const IpoptSettings& settings) {
+  o.SetIntegerValue("print_level", 0);
+  o.SetStringValue("sb", "yes");
+  o.SetNumericValue("tol", settings.tol);
+  o.SetIntegerValue("max_iter", settings.max_iterations);
+  o.SetStringValue("hessian_approximation",
+                   problem.metric->max_order() >= 2 ? "exact" : "limited-memory");
+  // The start (a straight line or the caller's path) is feasible and usually close: keep it
+  // where it is instead of pushing it deep into the box.
+  o.SetNumericValue("bound_push", 1e-8);
+  o.SetNumericValue("bound_frac", 1e-8);
+  o.SetStringValue("mu_strategy", "adaptive");
+  o.SetStringValue("derivative_test", settings.derivative_test ? "second-order" : "none");
+  if (settings.derivative_test) {
+    o.SetStringValue("derivative_test_print_all", "no");
+    o.SetNumericValue("derivative_test_tol", 1e-5);
+    // Check at the given start point: Ipopt's default moves it randomly by up to 10 (drand48, a
+    // process-global generator), which the caller cannot control.
+    o.SetNumericValue("point_perturbation_radius", 0.0);
+  }
+}
+
+int ParseDerivativeErrors(const std::string& text) {
+  if (text.find("No errors detected by derivative checker") != std::string::npos) return 0;
+  std::smatch match;
+  static const std::regex kDetected("Derivative checker detected ([0-9]+) error");
+  if (std::regex_search(text, match, kDetected)) return std::stoi(match[1].str());
+  return -1;
+}
+
+}  // namespace
+
+const char* IpoptStatusName(int status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
+  }
+  return "Unknown_Ipopt_Status";
+}
+
+IpoptRun SolveEnergyWithIpopt(const EnergyProblem& problem, const IpoptSettings& settings) {
+  IpoptRun run;
+  static thread_local ThreadApplication thread_app;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> own_app;
+  Ipopt::SmartPtr<StringJournal> journal;
+  Ipopt::IpoptApplication* app = nullptr;
+  if (settings.derivative_test) {
+    // A private application whose journal captures the checker's report.
+    own_app = ThreadApplication::NewApplication();
+    journal = new StringJournal(Ipopt::J_WARNING);
+    own_app->Jnlst()->AddJournal(Ipopt::GetRawPtr(journal));
+    app = Ipopt::GetRawPtr(own_app);
+  } else {
+    app = Ipopt::GetRawPtr(thread_app.Get());
+  }
+  SetOptions(*app->Options(), problem, settings);
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new EnergyNlp(problem, settings, &run);
+
+  Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
+  const auto t_wait = Clock::now();
+  {
+    std::lock_guard<std::mutex> lock(IpoptMutex());
+    const auto t_start = Clock::now();
+    run.wait_s = Seconds(t_wait, t_start);
+    status = app->OptimizeTNLP(nlp);
+    if (Ipopt::IsValid(app->Statistics())) run.iterations = app->Statistics()->IterationCount();
+    run.ipopt_s = Seconds(t_start, Clock::now());
+  }
+  run.status = static_cast<int>(status);
+  run.status_name = IpoptStatusName(run.status);
+  if (settings.derivative_test) {
+    run.journal = journal->text;
+    run.derivative_errors = ParseDerivativeErrors(run.journal);
+    ThreadApplication::Release(&own_app);
+  }
+  return run;
+}
+
+}  // namespace geodesic::internal
