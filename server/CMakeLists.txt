@@ -1,0 +1,12 @@
+# server/: the gRPC layer over core. geodesic_server_lib holds everything but main() so that the
+# tests and the benchmark run the real service in-process.
+find_package(CLI11 CONFIG REQUIRED)
+
+add_library(geodesic_server_lib convert.cc logging.cc server.cc service.cc)
+target_include_directories(geodesic_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(geodesic_server_lib
+  PUBLIC geodesic_core geodesic_proto gRPC::grpc++ spdlog::spdlog
+  PRIVATE gRPC::grpc++_reflection geodesic_warnings)
+
+add_executable(geodesic_server main.cc)
+target_link_libraries(geodesic_server PRIVATE geodesic_server_lib CLI11::CLI11 geodesic_warnings)

@@ -1,0 +1,131 @@
+// geodesic_server: serves geodesic.v1.GeodesicService. Every flag has an environment variable
+// (flags win). SIGTERM/SIGINT: health goes NOT_SERVING, in-flight calls get the grace period,
+// then the process exits 0.
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include "logging.h"
+#include "server.h"
+
+namespace {
+
+using geodesic::server::LogEvent;
+using geodesic::server::LogFormat;
+
+int Run(int argc, char** argv) {
+  geodesic::server::ServerOptions options;
+  geodesic::server::ServiceLimits& limits = options.limits;
+  double grace_seconds = 10.0;
+  std::string log_level = "info";
+  std::string log_format = "text";
+
+  CLI::App app{
+      "geodesic_server: gRPC service geodesic.v1.GeodesicService (geodesics of robot metrics).\n"
+      "Every option can also be set by the environment variable shown (the flag wins).\n"
+      "Also serves grpc.health.v1.Health and server reflection. SIGTERM/SIGINT: reports\n"
+      "NOT_SERVING, lets in-flight calls finish within the grace period, exits 0.",
+      "geodesic_server"};
+  app.option_defaults()->always_capture_default();
+  app.get_formatter()->column_width(44);
+  app.add_option("--listen", options.listen_address,
+                 "Address to listen on, host:port (0.0.0.0:50051 for all interfaces; port 0 "
+                 "picks a free port, logged at start-up)")
+      ->envname("GEODESIC_LISTEN");
+  app.add_option("--threads", options.threads, "Maximum gRPC handler threads")
+      ->envname("GEODESIC_THREADS")
+      ->check(CLI::Range(2, 4096));
+  app.add_option("--max-concurrent-solves", limits.max_concurrent_solves,
+                 "Shoot + SolveTwoPoint calls in flight at once; beyond: RESOURCE_EXHAUSTED")
+      ->envname("GEODESIC_MAX_CONCURRENT_SOLVES")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-nodes", limits.max_nodes, "Cap on N (segments) of a two-point request")
+      ->envname("GEODESIC_MAX_NODES");
+  app.add_option("--max-samples", limits.max_samples, "Cap on samples of one trajectory")
+      ->envname("GEODESIC_MAX_SAMPLES");
+  app.add_option("--max-dof", limits.max_dof, "Cap on joints of a planar chain")
+      ->envname("GEODESIC_MAX_DOF");
+  app.add_option("--max-vias", limits.max_vias, "Cap on via points of a two-point request")
+      ->envname("GEODESIC_MAX_VIAS");
+  app.add_option("--batch-size", limits.default_batch_size,
+                 "Samples per streamed message when the request leaves batch_size at 0")
+      ->envname("GEODESIC_BATCH_SIZE");
+  app.add_option("--max-solve-seconds", limits.max_solve_seconds,
+                 "Server-side time limit of one solve, seconds (client deadlines may be shorter)")
+      ->envname("GEODESIC_MAX_SOLVE_SECONDS");
+  app.add_option("--max-request-bytes", options.max_request_bytes,
+                 "Largest accepted request message, bytes")
+      ->envname("GEODESIC_MAX_REQUEST_BYTES");
+  app.add_option("--max-connection-age-ms", options.max_connection_age_ms,
+                 "Close client connections after this age, ms (0: never), so that long-lived "
+                 "clients re-resolve and rebalance across replicas")
+      ->envname("GEODESIC_MAX_CONNECTION_AGE_MS");
+  app.add_option("--max-connection-age-grace-ms", options.max_connection_age_grace_ms,
+                 "Time granted to in-flight calls on an aged connection, ms (0: unlimited)")
+      ->envname("GEODESIC_MAX_CONNECTION_AGE_GRACE_MS");
+  app.add_option("--shutdown-grace-seconds", grace_seconds,
+                 "On SIGTERM/SIGINT, time in-flight calls get before they are cancelled, seconds")
+      ->envname("GEODESIC_SHUTDOWN_GRACE_SECONDS")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
+      ->envname("GEODESIC_LOG_LEVEL")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_option("--log-format", log_format,
+                 "text (event k=v ...) or json (one object per line); one \"request\" event per "
+                 "RPC with rpc, peer, robot, dof, nodes, outcome, code, duration_ms")
+      ->envname("GEODESIC_LOG_FORMAT")
+      ->check(CLI::IsMember({"text", "json"}));
+  CLI11_PARSE(app, argc, argv);
+
+  geodesic::server::ConfigureLogging(spdlog::level::from_str(log_level),
+                                     log_format == "json" ? LogFormat::kJson : LogFormat::kText);
+
+  // Block the shutdown signals in every thread (gRPC's threads inherit this mask) and take them
+  // synchronously in this thread with sigwait.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  auto server = geodesic::server::GeodesicServer::Start(options);
+  if (!server.ok()) {
+    LogEvent(spdlog::level::critical, "start_failed", {{"error", server.status().ToString()}});
+    std::fprintf(stderr, "geodesic_server: %s\n", server.status().ToString().c_str());
+    return 1;
+  }
+  LogEvent(spdlog::level::info, "listening",
+           {{"address", options.listen_address},
+            {"port", std::int64_t{(*server)->port()}},
+            {"threads", std::int64_t{options.threads}},
+            {"max_concurrent_solves", std::int64_t{limits.max_concurrent_solves}},
+            {"max_connection_age_ms", std::int64_t{options.max_connection_age_ms}}});
+
+  int signal_number = 0;
+  sigwait(&signals, &signal_number);
+  const auto drain_start = std::chrono::steady_clock::now();
+  LogEvent(spdlog::level::info, "shutdown_started",
+           {{"signal", std::string(signal_number == SIGTERM ? "SIGTERM" : "SIGINT")},
+            {"in_flight", std::int64_t{(*server)->service().solves_in_flight()}},
+            {"grace_s", grace_seconds}});
+  (*server)->Shutdown(std::chrono::milliseconds(static_cast<long>(grace_seconds * 1e3)));
+  LogEvent(spdlog::level::info, "shutdown_complete",
+           {{"drain_s",
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - drain_start).count()},
+            {"requests_served", std::int64_t{(*server)->service().requests_served()}}});
+  server->reset();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return Run(argc, argv); }

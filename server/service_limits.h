@@ -1,0 +1,28 @@
+#pragma once
+// Per-server caps on request size and load. Sizes above a cap are INVALID_ARGUMENT (the request
+// can never succeed on this server, so retrying does not help); the concurrency cap is
+// RESOURCE_EXHAUSTED (transient: retry later).
+
+#include <string>
+
+#include "geodesic/status.h"
+
+namespace geodesic::server {
+
+struct ServiceLimits {
+  int max_nodes = 10'000;        ///< N of a two-point request (core allows up to 100 000)
+  long max_samples = 100'000;    ///< samples of one trajectory (core allows up to 1 000 000)
+  int max_dof = 64;              ///< joints of a planar chain
+  int max_vias = 1'000;          ///< via points of a two-point request
+  int default_batch_size = 256;  ///< samples per streamed message when the request says 0
+  int max_batch_size = 4'096;
+  int max_concurrent_solves =
+      4;  ///< in-flight Shoot + SolveTwoPoint calls; more: RESOURCE_EXHAUSTED
+  double max_solve_seconds =
+      300;  ///< server-side deadline of a solve (the client's may be shorter)
+
+  /// Names the offending field ("max_nodes") in flag terms.
+  Status Validate() const;
+};
+
+}  // namespace geodesic::server
