@@ -15,7 +15,7 @@ ARG BASE_IMAGE=debian:bookworm
 FROM ${BASE_IMAGE} AS build
 ARG DEBIAN_FRONTEND=noninteractive
 # Only what compiling the server and the CLI needs (no tests, no benchmarks).
-RUN apt-get update \
+RUN apt-get -o Acquire::Languages=none update \
  && apt-get install -y --no-install-recommends \
       g++ cmake ninja-build pkg-config ccache \
       libeigen3-dev coinor-libipopt-dev \
@@ -49,7 +49,7 @@ COPY --from=build /out/runtime-packages.txt /tmp/runtime-packages.txt
 RUN printf '%s\n' 'path-exclude=/usr/share/doc/*' 'path-include=/usr/share/doc/*/copyright' \
       'path-exclude=/usr/share/man/*' 'path-exclude=/usr/share/info/*' \
       'path-exclude=/usr/share/locale/*' > /etc/dpkg/dpkg.cfg.d/01-geodesic-nodoc \
- && apt-get update \
+ && apt-get -o Acquire::Languages=none update \
  && xargs -a /tmp/runtime-packages.txt apt-get install -y --no-install-recommends \
  && apt-get clean \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /var/log/apt /var/log/dpkg.log \
@@ -64,6 +64,9 @@ COPY --from=build /out/bin/ /usr/local/bin/
 USER 10001:10001
 # Inside the container the server must listen on all interfaces (its default is loopback only).
 ENV GEODESIC_LISTEN=0.0.0.0:50051
+# Drain for less than `docker stop`'s default 10 s, so that a plain stop exits cleanly (0), not
+# by SIGKILL. compose.yaml and the Kubernetes manifests raise both.
+ENV GEODESIC_SHUTDOWN_GRACE_SECONDS=8
 EXPOSE 50051
 HEALTHCHECK --interval=10s --timeout=5s --start-period=10s --retries=3 \
   CMD ["/usr/local/bin/geodesic", "health", "--server", "127.0.0.1:50051", "--deadline", "3"]
