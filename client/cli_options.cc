@@ -1,0 +1,197 @@
+#include "cli_options.h"
+
+#include <cmath>
+#include <iostream>
+
+#include "channel.h"
+#include "output_format.h"
+#include "rpc_error.h"
+#include "vector_parse.h"
+
+namespace geodesic::cli {
+
+std::chrono::system_clock::time_point ConnectionOptions::Deadline() const {
+  return std::chrono::system_clock::now() +
+         std::chrono::duration_cast<std::chrono::system_clock::duration>(
+             std::chrono::duration<double>(deadline_s));
+}
+
+void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, bool with_format,
+                          bool with_repeat) {
+  app->add_option("--server", options->server,
+                  "Server target: host:port; a comma-separated list host:port,host:port,... "
+                  "(one channel, requests spread round-robin); or a gRPC URI such as "
+                  "dns:///name:port (every address the name resolves to, round-robin)")
+      ->capture_default_str();
+  app->add_option("--deadline", options->deadline_s,
+                  "Deadline of the whole call, seconds, > 0 (connecting included: an unreachable "
+                  "server is reported when it passes)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  if (with_format) {
+    app->add_option_function<std::string>(
+           "--format",
+           [options](const std::string& name) {
+             options->format = name == "csv"    ? OutputFormat::kCsv
+                               : name == "json" ? OutputFormat::kJson
+                                                : OutputFormat::kTable;
+           },
+           "Output on stdout: table (for people), csv (header row, then one row per sample / "
+           "entry), json (protobuf canonical JSON, one message per line)")
+        ->check(CLI::IsMember({"table", "csv", "json"}))
+        ->default_str("table");
+  }
+  if (with_repeat) {
+    app->add_option("--repeat", options->repeat,
+                    "Send the request this many times over the same channel (load spreading, "
+                    "smoke tests). With N > 1 stdout gets one line per request (its peer, status "
+                    "and outcome) and a per-server tally instead of the trajectory")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+  }
+}
+
+void AddModelOptions(CLI::App* app, ModelOptions* options) {
+  options->app = app;
+  app->add_option(
+         "--example", options->example,
+         "Use a paper example for every input not given explicitly: " + PaperExamplesHelp())
+      ->check(CLI::IsMember({"a", "b", "c"}));
+  app->add_option("--robot", options->robot,
+                  "Built-in robot name (see `geodesic robots`); default planar2r unless "
+                  "--lengths or --example is given");
+  app->add_option("--lengths", options->lengths,
+                  "Planar chain instead of a built-in robot: link lengths, metres, "
+                  "comma-separated (e.g. 1,1)");
+  app->add_option("--masses", options->masses,
+                  "Point mass at each link tip of the --lengths chain, kg, comma-separated; "
+                  "default 1 per link");
+  app->add_option("--metric", options->metric,
+                  "Metric on joint space: arc-length (end-effector path length), kinetic "
+                  "(kinetic energy), combined (c*arc-length + d*kinetic); default kinetic")
+      ->check(CLI::IsMember({"arc-length", "kinetic", "combined"}));
+  app->add_option("--c", options->c, "Weight of the arc-length metric in --metric combined, >= 0")
+      ->capture_default_str();
+  app->add_option("--d", options->d, "Weight of the kinetic metric in --metric combined, >= 0")
+      ->capture_default_str();
+  app->add_flag("--degrees", options->degrees,
+                "Angles (configurations, limits) in degrees and rates in deg/s instead of "
+                "radians and rad/s. Output is always in radians");
+}
+
+bool VectorFlag(const ModelOptions& options, const std::string& flag, const std::string& text,
+                const std::vector<double>* fallback, std::vector<double>* out, std::string* error) {
+  if (options.Given(flag)) {
+    std::optional<std::vector<double>> v = ParseVector(text, flag, options.degrees, error);
+    if (!v) return false;
+    *out = std::move(*v);
+    return true;
+  }
+  if (fallback != nullptr) {
+    *out = *fallback;
+    return true;
+  }
+  *error = flag + " is required (or use --example a|b|c)";
+  return false;
+}
+
+bool BuildRobotAndMetric(const ModelOptions& options, geodesic::v1::Robot* robot,
+                         geodesic::v1::Metric* metric, std::string* error) {
+  const PaperExample* example = options.Example();
+  if (options.Given("--lengths")) {
+    if (options.Given("--robot")) {
+      *error = "--robot and --lengths are exclusive: give a built-in name or a planar chain";
+      return false;
+    }
+    std::optional<std::vector<double>> lengths =
+        ParseVector(options.lengths, "--lengths", false, error);
+    if (!lengths) return false;
+    std::vector<double> masses(lengths->size(), 1.0);
+    if (options.Given("--masses")) {
+      std::optional<std::vector<double>> m = ParseVector(options.masses, "--masses", false, error);
+      if (!m) return false;
+      masses = std::move(*m);
+    }
+    geodesic::v1::PlanarChain* chain = robot->mutable_planar();
+    for (double l : *lengths) chain->add_link_lengths(l);
+    for (double m : masses) chain->add_tip_masses(m);
+  } else {
+    if (options.Given("--masses")) {
+      *error = "--masses needs --lengths (a planar chain)";
+      return false;
+    }
+    robot->set_builtin_name(options.Given("--robot") ? options.robot
+                            : example != nullptr     ? example->robot
+                                                     : std::string("planar2r"));
+  }
+
+  const std::string kind = options.Given("--metric") ? options.metric
+                           : example != nullptr      ? example->metric
+                                                     : std::string("kinetic");
+  if (kind == "arc-length") {
+    metric->set_kind(geodesic::v1::METRIC_KIND_ARC_LENGTH);
+  } else if (kind == "kinetic") {
+    metric->set_kind(geodesic::v1::METRIC_KIND_KINETIC);
+  } else {
+    metric->set_kind(geodesic::v1::METRIC_KIND_COMBINED);
+    metric->set_c(options.Given("--c") ? options.c : example != nullptr ? example->c : 1.0);
+    metric->set_d(options.Given("--d") ? options.d : example != nullptr ? example->d : 1.0);
+  }
+  if (kind != "combined" && (options.Given("--c") || options.Given("--d"))) {
+    *error = "--c and --d weight --metric combined; the " + kind + " metric has no weights";
+    return false;
+  }
+  return true;
+}
+
+std::shared_ptr<grpc::Channel> Connect(const ConnectionOptions& options, int* exit_code) {
+  std::string error;
+  const std::optional<std::string> target = ResolveTarget(options.server, &error);
+  if (!target) {
+    std::cerr << "error: " << error << '\n';
+    *exit_code = kExitUsage;
+    return nullptr;
+  }
+  std::shared_ptr<grpc::Channel> channel = MakeChannel(*target);
+  if (!WaitForServer(*channel, options.Deadline())) {
+    std::cerr << "error: server " << options.server << " unreachable: not connected within "
+              << FormatNumber(options.deadline_s, 6) << " s (--deadline); channel state "
+              << ConnectivityStateName(channel->GetState(false))
+              << ". Is geodesic_server running and listening there?\n";
+    *exit_code = kExitUnreachable;
+    return nullptr;
+  }
+  return channel;
+}
+
+void PrepareContext(const ConnectionOptions& options, grpc::ClientContext* context) {
+  context->set_deadline(options.Deadline());
+}
+
+std::string DescribeQuery(const geodesic::v1::Robot& robot, const geodesic::v1::Metric& metric) {
+  std::string out;
+  if (robot.has_planar()) {
+    std::vector<double> lengths(robot.planar().link_lengths().begin(),
+                                robot.planar().link_lengths().end());
+    out = "planar chain, lengths " + FormatVector(lengths, 6);
+  } else {
+    out = robot.builtin_name();
+  }
+  switch (metric.kind()) {
+    case geodesic::v1::METRIC_KIND_ARC_LENGTH:
+      out += ", arc-length metric";
+      break;
+    case geodesic::v1::METRIC_KIND_KINETIC:
+      out += ", kinetic-energy metric";
+      break;
+    case geodesic::v1::METRIC_KIND_COMBINED:
+      out += ", combined metric c = " + FormatNumber(metric.c(), 6) +
+             ", d = " + FormatNumber(metric.d(), 6);
+      break;
+    default:
+      break;
+  }
+  return out;
+}
+
+}  // namespace geodesic::cli

@@ -1,0 +1,73 @@
+#pragma once
+// Flags shared by the subcommands (server, deadline, output format, robot, metric) and their
+// translation into request messages.
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+#include <CLI/CLI.hpp>
+
+#include "geodesic/v1/geodesic.pb.h"
+#include "paper_examples.h"
+
+namespace geodesic::cli {
+
+enum class OutputFormat { kTable, kCsv, kJson };
+
+/// --server, --deadline, --format, --repeat.
+struct ConnectionOptions {
+  std::string server = "127.0.0.1:50051";
+  double deadline_s = 30.0;
+  OutputFormat format = OutputFormat::kTable;
+  int repeat = 1;
+
+  std::chrono::system_clock::time_point Deadline() const;
+};
+
+/// Adds --server and --deadline (and --format, --repeat when asked) to a subcommand.
+void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, bool with_format,
+                          bool with_repeat);
+
+/// --example, --robot | --lengths/--masses, --metric/--c/--d, --degrees.
+struct ModelOptions {
+  std::string example;  ///< "", "a", "b", "c"
+  std::string robot;    ///< built-in name
+  std::string lengths, masses;
+  std::string metric;  ///< arc-length | kinetic | combined
+  double c = 1.0, d = 1.0;
+  bool degrees = false;
+
+  CLI::App* app = nullptr;  ///< to ask which flags were given explicitly
+
+  bool Given(const std::string& flag) const { return app->count(flag) > 0; }
+  /// The selected paper example, or nullptr.
+  const PaperExample* Example() const { return FindPaperExample(example); }
+};
+
+void AddModelOptions(CLI::App* app, ModelOptions* options);
+
+/// Fills robot and metric from the flags, the example supplying defaults that explicit flags
+/// override. Returns false with *error on a bad value (usage error).
+bool BuildRobotAndMetric(const ModelOptions& options, geodesic::v1::Robot* robot,
+                         geodesic::v1::Metric* metric, std::string* error);
+
+/// The vector flag `flag` (e.g. "--q0"), parsed with --degrees; when not given, `fallback`
+/// (from the example) if non-null; otherwise an error naming the flag as required.
+bool VectorFlag(const ModelOptions& options, const std::string& flag, const std::string& text,
+                const std::vector<double>* fallback, std::vector<double>* out, std::string* error);
+
+/// Connects and reports unreachable servers. Returns nullptr (after printing why to stderr and
+/// setting *exit_code) when the target is malformed or not connected before the deadline.
+std::shared_ptr<grpc::Channel> Connect(const ConnectionOptions& options, int* exit_code);
+
+/// Sets the deadline on a fresh context.
+void PrepareContext(const ConnectionOptions& options, grpc::ClientContext* context);
+
+/// "planar2r, kinetic-energy metric" style one-line description of the query.
+std::string DescribeQuery(const geodesic::v1::Robot& robot, const geodesic::v1::Metric& metric);
+
+}  // namespace geodesic::cli

@@ -1,0 +1,51 @@
+#include "proto_output.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <google/protobuf/util/json_util.h>
+
+namespace geodesic::cli {
+
+void AppendSamples(const geodesic::v1::SampleBatch& batch, Trajectory* trajectory) {
+  for (const geodesic::v1::Sample& s : batch.samples()) {
+    TrajectoryPoint p;
+    p.t = s.t();
+    p.q.assign(s.q().begin(), s.q().end());
+    p.qd.assign(s.qd().begin(), s.qd().end());
+    if (s.has_ee()) p.ee = {s.ee().x(), s.ee().y(), s.ee().z()};
+    p.speed = std::sqrt(s.speed_sq());
+    if (trajectory->points.empty()) trajectory->dof = static_cast<int>(p.q.size());
+    trajectory->points.push_back(std::move(p));
+  }
+}
+
+std::string ToJsonLine(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = false;
+  options.always_print_primitive_fields = true;
+  std::string out;
+  const auto status = google::protobuf::util::MessageToJsonString(message, &out, options);
+  if (!status.ok()) return "{\"error\":\"cannot encode message as JSON\"}";
+  return out;
+}
+
+void PeerTally::Record(const std::string& peer, bool ok) {
+  Counts& c = counts_[peer.empty() ? "(no peer)" : peer];
+  ++c.requests;
+  if (ok) ++c.ok;
+}
+
+void PeerTally::Print(std::ostream& out) const {
+  std::vector<std::pair<std::string, Counts>> rows(counts_.begin(), counts_.end());
+  std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
+    return a.second.requests > b.second.requests;
+  });
+  out << "requests per server (" << rows.size() << " servers):\n";
+  for (const auto& [peer, c] : rows) {
+    out << "  " << peer << ": " << c.requests << " requests (" << c.ok << " ok)\n";
+  }
+}
+
+}  // namespace geodesic::cli

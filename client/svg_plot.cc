@@ -1,0 +1,311 @@
+#include "svg_plot.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace geodesic::cli {
+namespace {
+
+constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+constexpr int kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
+
+std::string Escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string Px(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.2f", v);
+  return buf;
+}
+
+struct Range {
+  double lo = INFINITY, hi = -INFINITY;
+  void Add(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  bool empty() const { return !(lo <= hi); }
+  double span() const { return hi - lo; }
+};
+
+// Pads a data range by 5 % and gives flat or empty ranges a visible height, so that a constant
+// curve (the metric speed of a geodesic) is drawn mid-panel instead of on the frame.
+Range Padded(Range r) {
+  if (r.empty()) return {-1.0, 1.0};
+  if (r.span() <= 1e-12 * std::max(1.0, std::max(std::abs(r.lo), std::abs(r.hi)))) {
+    const double half = std::max(1e-3, 0.05 * std::abs(r.lo));
+    return {r.lo - half, r.hi + half};
+  }
+  const double pad = 0.05 * r.span();
+  return {r.lo - pad, r.hi + pad};
+}
+
+// Ticks at 1, 2 or 5 times a power of ten, about `target` of them inside [lo, hi].
+std::vector<double> NiceTicks(double lo, double hi, int target, double* step_out) {
+  const double raw = (hi - lo) / std::max(1, target);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * mag;
+    if (step >= raw) break;
+  }
+  std::vector<double> ticks;
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) {
+    ticks.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  }
+  *step_out = step;
+  return ticks;
+}
+
+std::string TickLabel(double v, double step) {
+  // Enough decimals to tell neighbouring ticks apart, no more.
+  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+  char buf[32];
+  if (std::abs(v) >= 1e5 || (v != 0.0 && std::abs(v) < 1e-4)) {
+    std::snprintf(buf, sizeof(buf), "%.3g", v);
+  } else {
+    std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+  }
+  return buf;
+}
+
+void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, double height,
+                 std::ostringstream& svg) {
+  constexpr double kLeft = 78, kRight = 18, kTop = 34, kBottom = 52;
+  const double pw = width - kLeft - kRight, ph = height - kTop - kBottom;
+  const double px0 = ox + kLeft, py0 = oy + kTop;
+
+  Range xr, yr;
+  for (const PlotSeries& s : panel.series) {
+    for (double v : s.x) xr.Add(v);
+    for (double v : s.y) yr.Add(v);
+  }
+  xr = Padded(xr);
+  yr = Padded(yr);
+  if (panel.equal_aspect) {
+    // One unit is the same number of pixels on both axes: widen the tighter axis around its
+    // centre.
+    const double scale = std::min(pw / xr.span(), ph / yr.span());
+    const double xc = 0.5 * (xr.lo + xr.hi), yc = 0.5 * (yr.lo + yr.hi);
+    xr = {xc - 0.5 * pw / scale, xc + 0.5 * pw / scale};
+    yr = {yc - 0.5 * ph / scale, yc + 0.5 * ph / scale};
+  }
+  auto X = [&](double v) { return px0 + (v - xr.lo) / xr.span() * pw; };
+  auto Y = [&](double v) { return py0 + ph - (v - yr.lo) / yr.span() * ph; };
+
+  svg << "<g class=\"panel\">\n";
+  svg << "<text x=\"" << Px(ox + width / 2) << "\" y=\"" << Px(oy + 22)
+      << "\" text-anchor=\"middle\" font-size=\"16\" font-weight=\"bold\">" << Escape(panel.title)
+      << "</text>\n";
+  svg << "<rect x=\"" << Px(px0) << "\" y=\"" << Px(py0) << "\" width=\"" << Px(pw)
+      << "\" height=\"" << Px(ph) << "\" fill=\"white\" stroke=\"#333\"/>\n";
+
+  double xstep = 1, ystep = 1;
+  for (double t : NiceTicks(xr.lo, xr.hi, 6, &xstep)) {
+    const double x = X(t);
+    svg << "<line x1=\"" << Px(x) << "\" y1=\"" << Px(py0) << "\" x2=\"" << Px(x) << "\" y2=\""
+        << Px(py0 + ph) << "\" stroke=\"#e5e5e5\"/>\n";
+    svg << "<text x=\"" << Px(x) << "\" y=\"" << Px(py0 + ph + 17)
+        << "\" text-anchor=\"middle\" font-size=\"12\">" << TickLabel(t, xstep) << "</text>\n";
+  }
+  for (double t : NiceTicks(yr.lo, yr.hi, 6, &ystep)) {
+    const double y = Y(t);
+    svg << "<line x1=\"" << Px(px0) << "\" y1=\"" << Px(y) << "\" x2=\"" << Px(px0 + pw)
+        << "\" y2=\"" << Px(y) << "\" stroke=\"#e5e5e5\"/>\n";
+    svg << "<text x=\"" << Px(px0 - 6) << "\" y=\"" << Px(y + 4)
+        << "\" text-anchor=\"end\" font-size=\"12\">" << TickLabel(t, ystep) << "</text>\n";
+  }
+  svg << "<text x=\"" << Px(px0 + pw / 2) << "\" y=\"" << Px(oy + height - 12)
+      << "\" text-anchor=\"middle\" font-size=\"14\">" << Escape(panel.x_label) << "</text>\n";
+  const double ylx = ox + 18, yly = py0 + ph / 2;
+  svg << "<text x=\"" << Px(ylx) << "\" y=\"" << Px(yly) << "\" text-anchor=\"middle\" "
+      << "font-size=\"14\" transform=\"rotate(-90 " << Px(ylx) << ' ' << Px(yly) << ")\">"
+      << Escape(panel.y_label) << "</text>\n";
+
+  // Curves, clipped to the plot area.
+  static int clip_counter = 0;
+  const std::string clip_id = "clip" + std::to_string(++clip_counter);
+  svg << "<clipPath id=\"" << clip_id << "\"><rect x=\"" << Px(px0) << "\" y=\"" << Px(py0)
+      << "\" width=\"" << Px(pw) << "\" height=\"" << Px(ph) << "\"/></clipPath>\n";
+  svg << "<g clip-path=\"url(#" << clip_id << ")\">\n";
+  for (const PlotSeries& s : panel.series) {
+    svg << "<polyline class=\"curve\" data-series=\"" << Escape(s.id) << "\" fill=\"none\" "
+        << "stroke=\"" << s.color << "\" stroke-width=\"2\""
+        << (s.dashed ? " stroke-dasharray=\"7 5\"" : "") << " points=\"";
+    const size_t m = std::min(s.x.size(), s.y.size());
+    for (size_t i = 0; i < m; ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      svg << Px(X(s.x[i])) << ',' << Px(Y(s.y[i])) << ' ';
+    }
+    svg << "\"/>\n";
+  }
+  if (panel.mark_endpoints && !panel.series.empty() && !panel.series[0].x.empty()) {
+    const PlotSeries& s = panel.series[0];
+    const double sx = X(s.x.front()), sy = Y(s.y.front());
+    const double ex = X(s.x.back()), ey = Y(s.y.back());
+    svg << "<circle cx=\"" << Px(sx) << "\" cy=\"" << Px(sy) << "\" r=\"5\" fill=\"#2ca02c\"/>\n";
+    svg << "<text x=\"" << Px(sx + 8) << "\" y=\"" << Px(sy - 8)
+        << "\" font-size=\"12\">start</text>\n";
+    svg << "<circle cx=\"" << Px(ex) << "\" cy=\"" << Px(ey) << "\" r=\"5\" fill=\"#d62728\"/>\n";
+    svg << "<text x=\"" << Px(ex + 8) << "\" y=\"" << Px(ey - 8)
+        << "\" font-size=\"12\">end</text>\n";
+  }
+  svg << "</g>\n";
+
+  // Legend in the top-right corner of the plot area.
+  size_t longest = 0;
+  for (const PlotSeries& s : panel.series) longest = std::max(longest, s.label.size());
+  const double lw = 44 + 7.0 * static_cast<double>(longest), lh = 8 + 18.0 * panel.series.size();
+  const double lx = px0 + pw - lw - 8, ly = py0 + 8;
+  svg << "<g class=\"legend\"><rect x=\"" << Px(lx) << "\" y=\"" << Px(ly) << "\" width=\""
+      << Px(lw) << "\" height=\"" << Px(lh)
+      << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
+  for (size_t i = 0; i < panel.series.size(); ++i) {
+    const PlotSeries& s = panel.series[i];
+    const double y = ly + 16 + 18.0 * static_cast<double>(i);
+    svg << "<line x1=\"" << Px(lx + 6) << "\" y1=\"" << Px(y - 4) << "\" x2=\"" << Px(lx + 32)
+        << "\" y2=\"" << Px(y - 4) << "\" stroke=\"" << s.color << "\" stroke-width=\"2\""
+        << (s.dashed ? " stroke-dasharray=\"7 5\"" : "") << "/>\n";
+    svg << "<text x=\"" << Px(lx + 38) << "\" y=\"" << Px(y) << "\" font-size=\"12\">"
+        << Escape(s.label) << "</text>\n";
+  }
+  svg << "</g>\n</g>\n";
+}
+
+}  // namespace
+
+std::string RenderSvg(const std::string& title, const std::vector<PlotPanel>& panels, int columns,
+                      int panel_width, int panel_height) {
+  columns = std::max(1, columns);
+  const int rows = (static_cast<int>(panels.size()) + columns - 1) / columns;
+  const int title_height = 40;
+  const int width = columns * panel_width;
+  const int height = title_height + std::max(1, rows) * panel_height;
+  std::ostringstream svg;
+  svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+      << "\" viewBox=\"0 0 " << width << ' ' << height
+      << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
+  svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  svg << "<text x=\"" << width / 2 << "\" y=\"27\" text-anchor=\"middle\" font-size=\"18\">"
+      << Escape(title) << "</text>\n";
+  for (size_t i = 0; i < panels.size(); ++i) {
+    const int col = static_cast<int>(i) % columns, row = static_cast<int>(i) / columns;
+    RenderPanel(panels[i], col * panel_width, title_height + row * panel_height, panel_width,
+                panel_height, svg);
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
+  const int n = trajectory.dof;
+  std::vector<double> t;
+  for (const TrajectoryPoint& p : trajectory.points) t.push_back(p.t);
+
+  PlotPanel angles{"Joint angles", "t [s]", "joint angle q [rad]", {}, false, false};
+  PlotPanel rates{"Joint rates", "t [s]", "joint rate q\u0307 [rad/s]", {}, false, false};
+  for (int i = 0; i < n; ++i) {
+    PlotSeries q{"q" + std::to_string(i) + " (joint " + std::to_string(i + 1) + ")",
+                 "q" + std::to_string(i),
+                 t,
+                 {},
+                 kPalette[i % kPaletteSize],
+                 false};
+    PlotSeries qd{"qd" + std::to_string(i) + " (joint " + std::to_string(i + 1) + ")",
+                  "qd" + std::to_string(i),
+                  t,
+                  {},
+                  kPalette[i % kPaletteSize],
+                  false};
+    for (const TrajectoryPoint& p : trajectory.points) {
+      q.y.push_back(p.q[i]);
+      qd.y.push_back(p.qd[i]);
+    }
+    angles.series.push_back(std::move(q));
+    rates.series.push_back(std::move(qd));
+  }
+  std::vector<PlotPanel> panels = {std::move(angles), std::move(rates)};
+
+  if (trajectory.has_end_effector()) {
+    PlotPanel path{"End-effector path", "x [m]", "y [m]", {}, true, true};
+    PlotSeries geo{"geodesic", "ee", {}, {}, kPalette[0], false};
+    for (const TrajectoryPoint& p : trajectory.points) {
+      geo.x.push_back(p.ee[0]);
+      geo.y.push_back(p.ee[1]);
+    }
+    path.series.push_back(std::move(geo));
+    if (!trajectory.baseline_ee.empty()) {
+      PlotSeries base{"joint interpolation (baseline)", "baseline-ee", {}, {}, kPalette[3], true};
+      for (const auto& e : trajectory.baseline_ee) {
+        base.x.push_back(e[0]);
+        base.y.push_back(e[1]);
+      }
+      path.series.push_back(std::move(base));
+    }
+    panels.push_back(std::move(path));
+  }
+
+  PlotPanel speed{"Metric speed (constant along a geodesic)",
+                  "t [s]",
+                  "\u221a(q\u0307\u1d40 g(q) q\u0307)",
+                  {},
+                  false,
+                  false};
+  PlotSeries s{"metric speed", "speed", t, {}, kPalette[4], false};
+  for (const TrajectoryPoint& p : trajectory.points) s.y.push_back(p.speed);
+  speed.series.push_back(std::move(s));
+  panels.push_back(std::move(speed));
+  return panels;
+}
+
+int ExpectedCurveCount(const Trajectory& trajectory) {
+  int count = 2 * trajectory.dof + 1;
+  if (trajectory.has_end_effector()) count += trajectory.baseline_ee.empty() ? 1 : 2;
+  return count;
+}
+
+bool WriteTrajectorySvg(const Trajectory& trajectory, const std::string& title,
+                        const std::string& path, std::string* error) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) {
+    *error = "cannot write " + path + ": " + std::strerror(errno);
+    return false;
+  }
+  file << RenderSvg(title, TrajectoryPanels(trajectory));
+  file.close();
+  if (!file) {
+    *error = "cannot write " + path + ": " + std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace geodesic::cli

@@ -1,0 +1,31 @@
+#pragma once
+// The client's view of a streamed trajectory, independent of the wire format, so that the table,
+// CSV and SVG writers can be read (and tested) without protobuf.
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace geodesic::cli {
+
+struct TrajectoryPoint {
+  double t = 0.0;                                 ///< s
+  std::vector<double> q;                          ///< rad, dof entries
+  std::vector<double> qd;                         ///< rad/s, dof entries
+  std::array<double, 3> ee = {kNaN, kNaN, kNaN};  ///< end-effector position (x, y, z), m
+  double speed = kNaN;  ///< metric speed √(q̇ᵀ g(q) q̇); constant along a geodesic
+
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct Trajectory {
+  int dof = 0;
+  std::vector<TrajectoryPoint> points;
+  /// End-effector path of the joint-interpolation baseline q0 -> q1 (paper Fig. 3b); may be empty.
+  std::vector<std::array<double, 3>> baseline_ee;
+
+  bool has_end_effector() const { return !points.empty() && std::isfinite(points.front().ee[0]); }
+};
+
+}  // namespace geodesic::cli
