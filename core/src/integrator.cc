@@ -42,12 +42,35 @@ constexpr double kRhsFailureShrink = 0.25;
 
 class DenseStep final : public Dopri5Step {
  public:
-  VectorXd r1, r2, r3, r4, r5;
+  VectorXd r1, r2, r3, r4, r5;  // Hairer's continuous extension (r1 = y(t0))
+  VectorXd k1;                  // f(t0, y(t0))
+  const OdeRhs* f = nullptr;
+  long* rhs_evaluations = nullptr;
+
   VectorXd Interpolate(double t) const override {
     const double h = t1 - t0;
     const double s = h > 0 ? (t - t0) / h : 1.0;
     const double s1 = 1.0 - s;
     return r1 + s * (r2 + s1 * (r3 + s * (r4 + s1 * r5)));
+  }
+
+  VectorXd Resolve(double t) const override {
+    const double h = t - t0;
+    if (!(h > 0.0)) return r1;
+    if (t >= t1) return r1 + r2;  // the accepted step itself
+    VectorXd k2, k3, k4, k5, k6;
+    const auto eval = [&](double tt, const VectorXd& yy, VectorXd* out) {
+      ++*rhs_evaluations;
+      return (*f)(tt, yy, out) && out->allFinite();
+    };
+    const bool ok =
+        eval(t0 + kC2 * h, r1 + h * kA21 * k1, &k2) &&
+        eval(t0 + kC3 * h, r1 + h * (kA31 * k1 + kA32 * k2), &k3) &&
+        eval(t0 + kC4 * h, r1 + h * (kA41 * k1 + kA42 * k2 + kA43 * k3), &k4) &&
+        eval(t0 + kC5 * h, r1 + h * (kA51 * k1 + kA52 * k2 + kA53 * k3 + kA54 * k4), &k5) &&
+        eval(t0 + h, r1 + h * (kA61 * k1 + kA62 * k2 + kA63 * k3 + kA64 * k4 + kA65 * k5), &k6);
+    if (!ok) return Interpolate(t);
+    return r1 + h * (kA71 * k1 + kA73 * k3 + kA74 * k4 + kA75 * k5 + kA76 * k6);
   }
 };
 
@@ -115,6 +138,8 @@ Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& 
   h = std::min(h, h_max);
 
   DenseStep dense;
+  dense.f = &f;
+  dense.rhs_evaluations = &result.rhs_evaluations;
   double fac_old = 1e-4;
   bool last_rejected = false;
   const double h_floor = 1e-14;  // relative to max(|t|, span)
@@ -209,6 +234,7 @@ Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& 
         dense.r3 = h * k1 - dense.r2;
         dense.r4 = dense.r2 - h * k7 - dense.r3;
         dense.r5 = h * (kD1 * k1 + kD3 * k3 + kD4 * k4 + kD5 * k5 + kD6 * k6 + kD7 * k7);
+        dense.k1 = k1;
       }
       k1.swap(k7);  // FSAL
       y.swap(y1);

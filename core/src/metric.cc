@@ -6,6 +6,8 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/Eigenvalues>
+
 #include "format_internal.h"
 
 namespace geodesic {
@@ -82,8 +84,18 @@ Status CheckPositiveDefinite(const Metric& metric, const VectorRef& q, const std
   }
   ws->llt.compute(g);
   if (ws->llt.info() != Eigen::Success) {
-    return FailedPreconditionError(field, metric.Describe() + " is not positive definite at q = " +
-                                              FormatPoint(q) + " (Cholesky factorization failed)");
+    // Error path only: the eigenvalues tell an indefinite metric from a singular one.
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(g, Eigen::EigenvaluesOnly);
+    const double lo = eig.eigenvalues().minCoeff(), hi = eig.eigenvalues().cwiseAbs().maxCoeff();
+    if (lo < -1e-12 * hi) {
+      return FailedPreconditionError(
+          field, metric.Describe() + " is not positive definite at q = " + FormatPoint(q) +
+                     ": smallest eigenvalue " + FormatDouble(lo) + " (largest |eigenvalue| " +
+                     FormatDouble(hi) + ")");
+    }
+    return FailedPreconditionError(
+        field, metric.Describe() + " is singular at q = " + FormatPoint(q) +
+                   ": smallest eigenvalue " + FormatDouble(lo) + " of " + FormatDouble(hi));
   }
   const double rcond = CholeskyRcond(ws->llt);
   if (!(rcond >= min_rcond)) {

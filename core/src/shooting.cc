@@ -111,7 +111,8 @@ StatusOr<ShootingResult> Shoot(const Metric& metric, const VectorRef& q0, const 
   next = 1;
   const StepObserver observer = [&](const Dopri5Step& step) {
     while (next < times.size() && times[next] <= step.t1) {
-      add_sample(times[next], step.Interpolate(times[next]));
+      const double t = times[next];
+      add_sample(t, options.exact_samples ? step.Resolve(t) : step.Interpolate(t));
       ++next;
     }
     return true;

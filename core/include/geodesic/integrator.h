@@ -23,7 +23,7 @@ struct Dopri5Options {
 
 enum class Dopri5Status {
   kCompleted,
-  kRhsFailed,      ///< f returned false (e.g. singular metric); state at t_reached is trusted
+  kRhsFailed,  ///< f returned false (e.g. singular metric); state at t_reached is trusted
   kStepLimit,
   kStepUnderflow,  ///< step size fell below 1e-14·|t|
   kNonFinite,
@@ -39,8 +39,13 @@ using OdeRhs = std::function<bool(double t, const Eigen::VectorXd& y, Eigen::Vec
 class Dopri5Step {
  public:
   double t0, t1;
-  /// y(t) for t in [t0, t1] from the 4th-order continuous extension.
+  /// y(t) for t in [t0, t1] from the 4th-order continuous extension (local error O(h⁵); no
+  /// right-hand side evaluations).
   virtual Eigen::VectorXd Interpolate(double t) const = 0;
+  /// y(t) for t in [t0, t1] by one Dormand–Prince step of size t − t0 from the step's start:
+  /// as accurate as an accepted step (local error O(h⁶)), for 5 right-hand side evaluations
+  /// (counted in Dopri5Result::rhs_evaluations). Falls back to Interpolate(t) if f fails.
+  virtual Eigen::VectorXd Resolve(double t) const { return Interpolate(t); }
   virtual ~Dopri5Step() = default;
 };
 using StepObserver = std::function<bool(const Dopri5Step& step)>;
@@ -53,8 +58,10 @@ struct Dopri5Result {
 };
 
 /// Integrates from (t0, y0) to t_final (> t0). observer may be empty.
-Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& y0,
-                             double t_final, const Dopri5Options& options,
-                             const StepObserver& observer = {});
+/// Input that allows no step (t_final <= t0, rtol or atol not > 0) returns kStepUnderflow with
+/// no step taken; non-finite y0, t0 or t_final return kNonFinite. A step whose stages cannot be
+/// evaluated (f false or non-finite) is retried with h/4 and reported when h gets too small.
+Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& y0, double t_final,
+                             const Dopri5Options& options, const StepObserver& observer = {});
 
 }  // namespace geodesic
