@@ -17,6 +17,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// Ipopt tolerance before a polish (see SolveCandidate).
+constexpr double kPrePolishTolerance = 1e-6;
 
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -108,42 +110,47 @@ TwoPointResult SolveCandidate(const Metric& metric, const VectorXd& q0, const Ve
   problem.start.front() = q0;
   problem.start.back() = q1;
   internal::IpoptSettings settings;
-  settings.tol = options.tolerance;
+  // When the polish can run, the discrete minimizer only needs to be accurate to its own
+  // discretization error (the polish finishes the job): Ipopt stops earlier. If the polish turns
+  // out impossible (active bound) or fails, Ipopt is rerun from there to the full tolerance.
+  const bool may_polish = options.polish && options.vias.empty();
+  settings.tol = may_polish ? std::max(options.tolerance, kPrePolishTolerance) : options.tolerance;
   settings.max_iterations = options.max_iterations;
   settings.stop = options.stop;
   settings.progress = &progress;
   r.timings.setup_s = Seconds(t0, Clock::now());
 
+  auto run_ipopt = [&](double tol) {
+    settings.tol = tol;
+    const internal::IpoptRun run = internal::SolveEnergyWithIpopt(problem, settings);
+    r.timings.ipopt_s += run.ipopt_s;
+    r.timings.ipopt_wait_s += run.wait_s;
+    r.timings.metric_s += run.callbacks_s;
+    r.ipopt_status = run.status;
+    r.ipopt_status_name = run.status_name;
+    r.iterations += run.iterations;
+    r.outcome = OutcomeFromIpopt(run);
+    r.constrained = run.bound_active;
+    if (!run.nodes.empty()) r.nodes = run.nodes;
+    r.message = r.outcome == TwoPointOutcome::kConverged
+                    ? std::string()
+                    : std::string("Ipopt stopped without converging: ") + run.status_name;
+  };
+  r.nodes = problem.start;
   const bool all_fixed = options.vias.size() == static_cast<size_t>(options.nodes - 1);
   if (all_fixed) {
     // Nothing to optimize: every interior node is a via.
     r.outcome = TwoPointOutcome::kConverged;
     r.ipopt_status_name = "Not_Run_All_Nodes_Fixed";
-    r.nodes = problem.start;
   } else {
-    const internal::IpoptRun run = internal::SolveEnergyWithIpopt(problem, settings);
-    r.timings.ipopt_s = run.ipopt_s;
-    r.timings.ipopt_wait_s = run.wait_s;
-    r.timings.metric_s = run.callbacks_s;
-    r.ipopt_status = run.status;
-    r.ipopt_status_name = run.status_name;
-    r.iterations = run.iterations;
-    r.outcome = OutcomeFromIpopt(run);
-    r.constrained = run.bound_active;
-    r.nodes = run.nodes.empty() ? problem.start : run.nodes;
-    if (r.outcome != TwoPointOutcome::kConverged) {
-      r.message = std::string("Ipopt stopped without converging: ") + run.status_name;
-    }
+    run_ipopt(settings.tol);
   }
-  FillDiscreteMeasures(metric, &r);
-  r.v0 = InitialVelocity(r.nodes);
 
-  const bool can_polish = options.polish && r.outcome == TwoPointOutcome::kConverged &&
-                          !r.constrained && options.vias.empty();
-  if (can_polish) {
+  if (may_polish && r.outcome == TwoPointOutcome::kConverged && !r.constrained) {
     const auto tp = Clock::now();
-    internal::PolishResult p = internal::PolishByShooting(
-        metric, q0, q1, r.v0, options.polish_tolerance, options.nodes, options.stop);
+    internal::PolishResult p =
+        internal::PolishByShooting(metric, q0, q1, InitialVelocity(r.nodes),
+                                   options.polish_tolerance, options.nodes, options.stop);
     r.polished = true;
     r.polish_iterations = p.iterations;
     r.endpoint_residual = p.residual;
@@ -162,13 +169,6 @@ TwoPointResult SolveCandidate(const Metric& metric, const VectorXd& q0, const Ve
         r.nodes = std::move(p.nodes);
         r.nodes.front() = q0;
         r.nodes.back() = q1;
-        // Constant speed along a geodesic: L = |v0|_g, E = ½ |v0|²_g over s in [0, 1].
-        MetricEval eval;
-        eval.Resize(metric.dim(), 0);
-        metric.Evaluate(q0, 0, &eval);
-        const double speed_sq = r.v0.dot(eval.g * r.v0);
-        r.length = std::sqrt(speed_sq);
-        r.energy = 0.5 * speed_sq;
       } else {
         r.message = "polished geodesic leaves the joint limits; kept the discrete solution";
       }
@@ -176,6 +176,27 @@ TwoPointResult SolveCandidate(const Metric& metric, const VectorXd& q0, const Ve
       r.message = "polish failed: " + p.message;
     }
     r.timings.polish_s = Seconds(tp, Clock::now());
+  }
+  // Without a successful polish the discrete answer is the answer: bring it to full tolerance.
+  if (!r.polish_succeeded && r.outcome == TwoPointOutcome::kConverged && !all_fixed &&
+      settings.tol > options.tolerance) {
+    const std::string polish_message = r.message;
+    problem.start = r.nodes;
+    run_ipopt(options.tolerance);
+    if (!polish_message.empty() && r.message.empty()) r.message = polish_message;
+  }
+
+  if (r.polish_succeeded) {
+    // Constant speed along a geodesic: L = |v0|_g, E = ½ |v0|²_g over s in [0, 1].
+    MetricEval eval;
+    eval.Resize(metric.dim(), 0);
+    metric.Evaluate(q0, 0, &eval);
+    const double speed_sq = r.v0.dot(eval.g * r.v0);
+    r.length = std::sqrt(speed_sq);
+    r.energy = 0.5 * speed_sq;
+  } else {
+    FillDiscreteMeasures(metric, &r);
+    r.v0 = InitialVelocity(r.nodes);
   }
   return r;
 }

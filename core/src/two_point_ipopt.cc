@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <regex>
 
 #include <IpIpoptApplication.hpp>
@@ -33,37 +34,68 @@ std::mutex& IpoptMutex() {
   return *mutex;
 }
 
-// One IpoptApplication per thread, reused across solves: constructing one registers several
-// hundred options (a measurable share of a small solve). Its algorithm object owns a MUMPS
-// instance, so it is released under the Ipopt lock.
-class ThreadApplication {
+Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication() {
+  // No console journal: Ipopt prints nothing to stdout, whatever the options say.
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
+      new Ipopt::IpoptApplication(/*create_console_out=*/false);
+  app->RethrowNonIpoptException(false);
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Initialize("");  // a bare Initialize() would read ./ipopt.opt
+  return app;
+}
+
+// Destroys an application under the Ipopt lock: its algorithm owns a MUMPS instance.
+void ReleaseApplication(Ipopt::SmartPtr<Ipopt::IpoptApplication>* app) {
+  if (Ipopt::IsNull(*app)) return;
+  std::lock_guard<std::mutex> lock(IpoptMutex());
+  *app = nullptr;
+}
+
+// IpoptApplications kept per thread and reused across solves. Constructing one registers several
+// hundred options, and each OptimizeTNLP builds a new algorithm with a new MUMPS instance; when
+// a problem has the same structure as an earlier one, ReOptimizeTNLP on that application reuses
+// all of it. Two slots, because an unpolished solve alternates between N and N/2 nodes (the
+// discretization-error estimate).
+class ThreadCache {
  public:
-  ~ThreadApplication() { Release(&app_); }
+  struct Slot {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+    Ipopt::SmartPtr<Ipopt::TNLP> nlp;  ///< the NLP of the last completed solve, or null
+    std::string key;                   ///< its structure key
+    long last_use = 0;
+  };
 
-  Ipopt::SmartPtr<Ipopt::IpoptApplication>& Get() {
-    if (Ipopt::IsNull(app_)) app_ = NewApplication();
-    return app_;
+  ~ThreadCache() {
+    for (Slot& slot : slots_) {
+      slot.nlp = nullptr;
+      ReleaseApplication(&slot.app);
+    }
   }
 
-  static Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication() {
-    // No console journal: Ipopt prints nothing to stdout, whatever the options say.
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
-        new Ipopt::IpoptApplication(/*create_console_out=*/false);
-    app->RethrowNonIpoptException(false);
-    app->Options()->SetIntegerValue("print_level", 0);
-    app->Options()->SetStringValue("sb", "yes");
-    app->Initialize("");  // a bare Initialize() would read ./ipopt.opt
-    return app;
-  }
-
-  static void Release(Ipopt::SmartPtr<Ipopt::IpoptApplication>* app) {
-    if (Ipopt::IsNull(*app)) return;
-    std::lock_guard<std::mutex> lock(IpoptMutex());
-    *app = nullptr;
+  /// The slot whose last NLP has this structure, else the least recently used one (its NLP
+  /// cleared).
+  Slot& Acquire(const std::string& key) {
+    Slot* chosen = nullptr;
+    for (Slot& slot : slots_) {
+      if (Ipopt::IsValid(slot.nlp) && slot.key == key) chosen = &slot;
+    }
+    if (chosen == nullptr) {
+      chosen = &slots_[0];
+      for (Slot& slot : slots_) {
+        if (slot.last_use < chosen->last_use) chosen = &slot;
+      }
+      chosen->nlp = nullptr;
+      chosen->key.clear();
+    }
+    if (Ipopt::IsNull(chosen->app)) chosen->app = NewApplication();
+    chosen->last_use = ++clock_;
+    return *chosen;
   }
 
  private:
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  Slot slots_[2];
+  long clock_ = 0;
 };
 
 // Collects Ipopt's journal output in a string (derivative checker reports).
@@ -98,18 +130,37 @@ class StringJournal : public Ipopt::Journal {
 
 class EnergyNlp : public Ipopt::TNLP {
  public:
-  EnergyNlp(const EnergyProblem& problem, const IpoptSettings& settings, IpoptRun* run)
-      : p_(problem),
-        s_(settings),
-        run_(run),
-        n_(problem.metric->dim()),
-        interior_(problem.segments - 1),
-        energy_(*problem.metric, problem.segments) {
-    full_.resize((p_.segments + 1) * n_);
-    full_.head(n_) = p_.q0;
-    full_.tail(n_) = p_.q1;
-    fixed_.assign(static_cast<size_t>(p_.segments + 1), nullptr);
-    for (const ViaPoint& via : p_.vias) fixed_[static_cast<size_t>(via.node)] = &via.q;
+  EnergyNlp(const EnergyProblem& problem, const IpoptSettings& settings, IpoptRun* run) {
+    Bind(problem, settings, run);
+  }
+
+  // Points the NLP at a new problem of the same structure (see StructureKey) for ReOptimizeTNLP.
+  void Bind(const EnergyProblem& problem, const IpoptSettings& settings, IpoptRun* run) {
+    p_ = &problem;
+    s_ = &settings;
+    run_ = run;
+    n_ = problem.metric->dim();
+    interior_ = problem.segments - 1;
+    energy_.emplace(*problem.metric, problem.segments);
+    full_.resize((p_->segments + 1) * n_);
+    full_.head(n_) = p_->q0;
+    full_.tail(n_) = p_->q1;
+    fixed_.assign(static_cast<size_t>(p_->segments + 1), nullptr);
+    for (const ViaPoint& via : p_->vias) fixed_[static_cast<size_t>(via.node)] = &via.q;
+    initialized_ = false;
+  }
+
+  // Problems with equal keys have the same Ipopt structure: sizes, Hessian pattern, which
+  // variables are fixed and which bounds are finite.
+  static std::string StructureKey(const EnergyProblem& p) {
+    std::string key = std::to_string(p.metric->dim()) + "/" + std::to_string(p.segments) + "/" +
+                      (p.metric->max_order() >= 2 ? "h" : "l");
+    for (Eigen::Index i = 0; i < p.lower.size(); ++i) {
+      key += std::isfinite(p.lower[i]) ? 'L' : '-';
+      key += std::isfinite(p.upper[i]) ? 'U' : '-';
+    }
+    for (const ViaPoint& via : p.vias) key += "/" + std::to_string(via.node);
+    return key;
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
@@ -128,8 +179,8 @@ class EnergyNlp : public Ipopt::TNLP {
       if (const VectorXd* q = fixed_[static_cast<size_t>(node)]) {
         x_l[v] = x_u[v] = (*q)[joint];
       } else {
-        x_l[v] = std::isfinite(p_.lower[joint]) ? p_.lower[joint] : -2e19;
-        x_u[v] = std::isfinite(p_.upper[joint]) ? p_.upper[joint] : 2e19;
+        x_l[v] = std::isfinite(p_->lower[joint]) ? p_->lower[joint] : -2e19;
+        x_u[v] = std::isfinite(p_->upper[joint]) ? p_->upper[joint] : 2e19;
       }
     }
     return true;
@@ -138,14 +189,14 @@ class EnergyNlp : public Ipopt::TNLP {
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
                           bool init_lambda, Number*) override {
     if (!init_x || init_z || init_lambda) return false;
-    for (Index v = 0; v < n; ++v) x[v] = p_.start[static_cast<size_t>(v / n_ + 1)][v % n_];
+    for (Index v = 0; v < n; ++v) x[v] = p_->start[static_cast<size_t>(v / n_ + 1)][v % n_];
     return true;
   }
 
   bool eval_f(Index, const Number* x, bool new_x, Number& obj_value) override {
     const auto t0 = Clock::now();
     Update(x, new_x);
-    obj_value = energy_.Energy();
+    obj_value = energy_->Energy();
     run_->callbacks_s += Seconds(t0, Clock::now());
     return std::isfinite(obj_value);
   }
@@ -153,7 +204,7 @@ class EnergyNlp : public Ipopt::TNLP {
   bool eval_grad_f(Index n, const Number* x, bool new_x, Number* grad_f) override {
     const auto t0 = Clock::now();
     Update(x, new_x);
-    energy_.Gradient(&grad_);
+    energy_->Gradient(&grad_);
     Eigen::Map<Eigen::VectorXd>(grad_f, n) = grad_.segment(n_, n);
     run_->callbacks_s += Seconds(t0, Clock::now());
     return grad_.allFinite();
@@ -184,7 +235,7 @@ class EnergyNlp : public Ipopt::TNLP {
       return true;
     }
     Update(x, new_x);
-    const std::vector<SegmentHessian>& h = energy_.Hessian();
+    const std::vector<SegmentHessian>& h = energy_->Hessian();
     for (int k = 0; k < interior_; ++k) {
       // Interior node k+1 is the end b of segment k and the start a of segment k+1.
       const Eigen::MatrixXd& bb = h[static_cast<size_t>(k)].bb;
@@ -207,11 +258,11 @@ class EnergyNlp : public Ipopt::TNLP {
                              Number inf_du, Number, Number, Number, Number, Number, Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     run_->iterations = iter;
-    if (s_.progress != nullptr && *s_.progress) {
-      (*s_.progress)(SolverProgress{iter, obj_value, inf_pr, inf_du});
+    if (s_->progress != nullptr && *s_->progress) {
+      (*s_->progress)(SolverProgress{iter, obj_value, inf_pr, inf_du});
     }
-    if (s_.stop != nullptr) {
-      run_->stop_reason = s_.stop->Check();
+    if (s_->stop != nullptr) {
+      run_->stop_reason = s_->stop->Check();
       if (run_->stop_reason != StopReason::kNone) return false;
     }
     return true;
@@ -220,10 +271,10 @@ class EnergyNlp : public Ipopt::TNLP {
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
                          const Number*, Index, const Number*, const Number*, Number obj_value,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    run_->nodes.assign(static_cast<size_t>(p_.segments + 1), Eigen::VectorXd());
-    run_->nodes.front() = p_.q0;
-    run_->nodes.back() = p_.q1;
-    for (int k = 1; k < p_.segments; ++k) {
+    run_->nodes.assign(static_cast<size_t>(p_->segments + 1), Eigen::VectorXd());
+    run_->nodes.front() = p_->q0;
+    run_->nodes.back() = p_->q1;
+    for (int k = 1; k < p_->segments; ++k) {
       run_->nodes[static_cast<size_t>(k)] = Eigen::Map<const Eigen::VectorXd>(x + (k - 1) * n_, n_);
     }
     run_->energy = obj_value;
@@ -231,12 +282,12 @@ class EnergyNlp : public Ipopt::TNLP {
     for (Index v = 0; v < n && !active; ++v) {
       const int node = v / n_ + 1, joint = v % n_;
       if (fixed_[static_cast<size_t>(node)] != nullptr) continue;
-      const double lo = p_.lower[joint], hi = p_.upper[joint];
+      const double lo = p_->lower[joint], hi = p_->upper[joint];
       if (std::isfinite(lo) && x[v] - lo <= 1e-7 * (1.0 + std::abs(lo))) active = true;
       if (std::isfinite(hi) && hi - x[v] <= 1e-7 * (1.0 + std::abs(hi))) active = true;
     }
     run_->bound_active = active;
-    run_->metric_evaluations = energy_.metric_evaluations();
+    run_->metric_evaluations = energy_->metric_evaluations();
   }
 
  private:
@@ -247,16 +298,16 @@ class EnergyNlp : public Ipopt::TNLP {
     const Eigen::Map<const Eigen::VectorXd> xv(x, interior_ * n_);
     if (initialized_ && full_.segment(n_, interior_ * n_) == xv) return;
     full_.segment(n_, interior_ * n_) = xv;
-    energy_.SetNodes(full_);
+    energy_->SetNodes(full_);
     initialized_ = true;
   }
 
-  const EnergyProblem& p_;
-  const IpoptSettings& s_;
-  IpoptRun* run_;
-  int n_;
-  int interior_;
-  DiscreteEnergy energy_;
+  const EnergyProblem* p_ = nullptr;
+  const IpoptSettings* s_ = nullptr;
+  IpoptRun* run_ = nullptr;
+  int n_ = 0;
+  int interior_ = 0;
+  std::optional<DiscreteEnergy> energy_;
   std::vector<const VectorXd*> fixed_;
   Eigen::VectorXd full_, grad_;
   bool initialized_ = false;
@@ -275,6 +326,10 @@ void SetOptions(Ipopt::OptionsList& o, const EnergyProblem& problem,
   o.SetNumericValue("bound_push", 1e-8);
   o.SetNumericValue("bound_frac", 1e-8);
   o.SetStringValue("mu_strategy", "adaptive");
+  // MUMPS' default workspace is 11× its estimate (mumps_mem_percent 1000): allocating and
+  // faulting in those pages cost more than the factorization of these small banded systems.
+  // Ipopt retries with more memory if MUMPS reports too little.
+  o.SetIntegerValue("mumps_mem_percent", 10);
   o.SetStringValue("derivative_test", settings.derivative_test ? "second-order" : "none");
   if (settings.derivative_test) {
     o.SetStringValue("derivative_test_print_all", "no");
@@ -341,21 +396,31 @@ const char* IpoptStatusName(int status) {
 
 IpoptRun SolveEnergyWithIpopt(const EnergyProblem& problem, const IpoptSettings& settings) {
   IpoptRun run;
-  static thread_local ThreadApplication thread_app;
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> own_app;
+  static thread_local ThreadCache cache;
+  const std::string key = EnergyNlp::StructureKey(problem);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> own_app;  // derivative test only
   Ipopt::SmartPtr<StringJournal> journal;
+  ThreadCache::Slot* slot = nullptr;
   Ipopt::IpoptApplication* app = nullptr;
   if (settings.derivative_test) {
     // A private application whose journal captures the checker's report.
-    own_app = ThreadApplication::NewApplication();
+    own_app = NewApplication();
     journal = new StringJournal(Ipopt::J_WARNING);
     own_app->Jnlst()->AddJournal(Ipopt::GetRawPtr(journal));
     app = Ipopt::GetRawPtr(own_app);
   } else {
-    app = Ipopt::GetRawPtr(thread_app.Get());
+    slot = &cache.Acquire(key);
+    app = Ipopt::GetRawPtr(slot->app);
   }
   SetOptions(*app->Options(), problem, settings);
-  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new EnergyNlp(problem, settings, &run);
+  const bool reoptimize = slot != nullptr && Ipopt::IsValid(slot->nlp);
+  Ipopt::SmartPtr<EnergyNlp> nlp;
+  if (reoptimize) {
+    nlp = static_cast<EnergyNlp*>(Ipopt::GetRawPtr(slot->nlp));
+    nlp->Bind(problem, settings, &run);
+  } else {
+    nlp = new EnergyNlp(problem, settings, &run);
+  }
 
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   const auto t_wait = Clock::now();
@@ -363,16 +428,23 @@ IpoptRun SolveEnergyWithIpopt(const EnergyProblem& problem, const IpoptSettings&
     std::lock_guard<std::mutex> lock(IpoptMutex());
     const auto t_start = Clock::now();
     run.wait_s = Seconds(t_wait, t_start);
-    status = app->OptimizeTNLP(nlp);
+    const Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(nlp);
+    status = reoptimize ? app->ReOptimizeTNLP(tnlp) : app->OptimizeTNLP(tnlp);
     if (Ipopt::IsValid(app->Statistics())) run.iterations = app->Statistics()->IterationCount();
     run.ipopt_s = Seconds(t_start, Clock::now());
+  }
+  if (slot != nullptr) {
+    // Reuse the structure only after a solve that got as far as running the algorithm.
+    const bool reusable = status > Ipopt::Not_Enough_Degrees_Of_Freedom;
+    slot->nlp = reusable ? Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)) : nullptr;
+    slot->key = reusable ? key : std::string();
   }
   run.status = static_cast<int>(status);
   run.status_name = IpoptStatusName(run.status);
   if (settings.derivative_test) {
     run.journal = journal->text;
     run.derivative_errors = ParseDerivativeErrors(run.journal);
-    ThreadApplication::Release(&own_app);
+    ReleaseApplication(&own_app);
   }
   return run;
 }

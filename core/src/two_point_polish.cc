@@ -1,6 +1,8 @@
 // Newton shooting polish; see two_point_polish_internal.h.
 
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -14,14 +16,22 @@ namespace {
 // Geodesic acceleration a(q, v) and its Jacobians, from g a = r with
 //   r = -(Σ_j ∂_j g v_j) v + ½ [vᵀ ∂_m g v]_m,
 //   ∂a/∂q_l = g⁻¹ (∂r/∂q_l - ∂_l g a),  ∂a/∂v = g⁻¹ ∂r/∂v.
+// All scratch is preallocated: this runs six times per integrator step.
 class VariationalRhs {
  public:
   explicit VariationalRhs(const Metric& metric) : metric_(metric), n_(metric.dim()) {
-    eval_.Resize(n_, 2);
-    s_.resize(n_, n_);
-    drq_.resize(n_, n_);
-    drv_.resize(n_, n_);
-    dgv_.resize(n_, n_);
+    const int n = n_;
+    eval_.Resize(n, 2);
+    llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+    s_.resize(n, n);
+    drq_.resize(n, n);
+    drv_.resize(n, n);
+    dgv_.resize(n, n);
+    aq_.resize(n, n);
+    av_.resize(n, n);
+    r_.resize(n);
+    a_.resize(n);
+    tmp_.resize(n);
   }
 
   // y = [q, v, vec(Φq), vec(Φv)] with Φ = ∂(q, v)/∂v0 (n×n each, column-major).
@@ -37,26 +47,31 @@ class VariationalRhs {
       s_ += eval_.dg[j] * v[j];
       dgv_.col(j).noalias() = eval_.dg[j] * v;  // column j: ∂_j g v
     }
-    Eigen::VectorXd r = -s_ * v;
-    for (int m = 0; m < n; ++m) r[m] += 0.5 * v.dot(dgv_.col(m));
-    const Eigen::VectorXd a = llt_.solve(r);
+    r_.noalias() = -s_ * v;
+    for (int m = 0; m < n; ++m) r_[m] += 0.5 * v.dot(dgv_.col(m));
+    a_ = llt_.solve(r_);
     for (int l = 0; l < n; ++l) {
-      Eigen::VectorXd col = -eval_.dg[l] * a;
-      for (int j = 0; j < n; ++j) col.noalias() -= eval_.d2g[l * n + j] * v * v[j];
-      for (int m = 0; m < n; ++m) col[m] += 0.5 * v.dot(eval_.d2g[l * n + m] * v);
-      drq_.col(l) = col;
+      auto col = drq_.col(l);
+      col.noalias() = -eval_.dg[l] * a_;
+      for (int j = 0; j < n; ++j) col.noalias() -= (eval_.d2g[l * n + j] * v) * v[j];
+      for (int m = 0; m < n; ++m) {
+        tmp_.noalias() = eval_.d2g[l * n + m] * v;
+        col[m] += 0.5 * v.dot(tmp_);
+      }
       // ∂r/∂v_l = -∂_l g v - S e_l + [(∂_m g v)_l]_m
       drv_.col(l) = -dgv_.col(l) - s_.col(l) + dgv_.row(l).transpose();
     }
-    const Eigen::MatrixXd aq = llt_.solve(drq_);
-    const Eigen::MatrixXd av = llt_.solve(drv_);
+    aq_ = llt_.solve(drq_);
+    av_ = llt_.solve(drv_);
     ydot->resize(y.size());
     ydot->segment(0, n) = v;
-    ydot->segment(n, n) = a;
+    ydot->segment(n, n) = a_;
     const Eigen::Map<const Eigen::MatrixXd> phi_q(y.data() + 2 * n, n, n);
     const Eigen::Map<const Eigen::MatrixXd> phi_v(y.data() + 2 * n + n * n, n, n);
     Eigen::Map<Eigen::MatrixXd>(ydot->data() + 2 * n, n, n) = phi_v;
-    Eigen::Map<Eigen::MatrixXd>(ydot->data() + 2 * n + n * n, n, n) = aq * phi_q + av * phi_v;
+    Eigen::Map<Eigen::MatrixXd> dphi_v(ydot->data() + 2 * n + n * n, n, n);
+    dphi_v.noalias() = aq_ * phi_q;
+    dphi_v.noalias() += av_ * phi_v;
     return ydot->allFinite();
   }
 
@@ -65,7 +80,8 @@ class VariationalRhs {
   int n_;
   MetricEval eval_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::MatrixXd s_, drq_, drv_, dgv_;
+  Eigen::MatrixXd s_, drq_, drv_, dgv_, aq_, av_;
+  Eigen::VectorXd r_, a_, tmp_;
 };
 
 const char* Dopri5StatusReason(Dopri5Status status) {
@@ -90,19 +106,35 @@ const char* Dopri5StatusReason(Dopri5Status status) {
 
 }  // namespace
 
-bool ShootWithSensitivity(const Metric& metric, const Eigen::VectorXd& q0,
-                          const Eigen::VectorXd& v0, double rtol, const StopSignal* stop,
-                          Eigen::VectorXd* q_end, Eigen::MatrixXd* jacobian, StopReason* stopped,
-                          std::string* why, std::vector<Eigen::VectorXd>* nodes, int segments) {
+ShotResult ShootGeodesic(const Metric& metric, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
+                         double rtol, bool with_jacobian, const StopSignal* stop, int segments) {
   const int n = metric.dim();
-  Eigen::VectorXd y0 = Eigen::VectorXd::Zero(2 * n + 2 * n * n);
+  ShotResult shot;
+  Eigen::VectorXd y0 = Eigen::VectorXd::Zero(with_jacobian ? 2 * n + 2 * n * n : 2 * n);
   y0.segment(0, n) = q0;
   y0.segment(n, n) = v0;
-  Eigen::Map<Eigen::MatrixXd>(y0.data() + 2 * n + n * n, n, n).setIdentity();
-  VariationalRhs rhs(metric);
-  const OdeRhs f = [&rhs](double, const Eigen::VectorXd& y, Eigen::VectorXd* ydot) {
-    return rhs(y, ydot);
-  };
+  OdeRhs f;
+  std::optional<VariationalRhs> variational;
+  GeometryWorkspace ws;
+  Eigen::VectorXd acc(n);
+  if (with_jacobian) {
+    Eigen::Map<Eigen::MatrixXd>(y0.data() + 2 * n + n * n, n, n).setIdentity();
+    variational.emplace(metric);
+    f = [&variational](double, const Eigen::VectorXd& y, Eigen::VectorXd* ydot) {
+      return (*variational)(y, ydot);
+    };
+  } else {
+    f = [&](double, const Eigen::VectorXd& y, Eigen::VectorXd* ydot) {
+      double rcond = 0.0;
+      if (!GeodesicAcceleration(metric, y.head(n), y.tail(n), &ws, &acc, &rcond) || rcond < 1e-13) {
+        return false;
+      }
+      ydot->resize(2 * n);
+      ydot->head(n) = y.tail(n);
+      ydot->tail(n) = acc;
+      return true;
+    };
+  }
   Dopri5Options opt;
   opt.rtol = rtol;
   opt.atol = rtol * 1e-2;
@@ -110,102 +142,129 @@ bool ShootWithSensitivity(const Metric& metric, const Eigen::VectorXd& q0,
   opt.stop = stop;
   StepObserver observer;
   int next = 0;
-  if (nodes != nullptr && segments > 0) {
-    nodes->assign(static_cast<size_t>(segments + 1), Eigen::VectorXd());
+  if (segments > 0) {
+    shot.nodes.assign(static_cast<size_t>(segments + 1), Eigen::VectorXd());
     observer = [&](const Dopri5Step& step) {
       while (next <= segments && static_cast<double>(next) / segments <= step.t1) {
         const double s = std::max(step.t0, static_cast<double>(next) / segments);
-        (*nodes)[static_cast<size_t>(next)] = step.Interpolate(s).head(n);
+        shot.nodes[static_cast<size_t>(next)] = step.Interpolate(s).head(n);
         ++next;
       }
       return true;
     };
   }
   const Dopri5Result res = IntegrateDopri5(f, 0.0, y0, 1.0, opt, observer);
-  *stopped = res.status == Dopri5Status::kCancelled  ? StopReason::kCancelled
-             : res.status == Dopri5Status::kDeadline ? StopReason::kDeadline
-                                                     : StopReason::kNone;
+  shot.stopped = res.status == Dopri5Status::kCancelled  ? StopReason::kCancelled
+                 : res.status == Dopri5Status::kDeadline ? StopReason::kDeadline
+                                                         : StopReason::kNone;
   if (res.status != Dopri5Status::kCompleted || res.t_reached < 1.0) {
-    *why = std::string("shooting failed at s = ") + std::to_string(res.t_reached) + ": " +
-           Dopri5StatusReason(res.status);
-    return false;
+    shot.why = std::string("shooting failed at s = ") + std::to_string(res.t_reached) + ": " +
+               Dopri5StatusReason(res.status);
+    return shot;
   }
-  *q_end = res.y.segment(0, n);
-  *jacobian = Eigen::Map<const Eigen::MatrixXd>(res.y.data() + 2 * n, n, n);
-  if (nodes != nullptr && segments > 0) {
-    for (; next <= segments; ++next) (*nodes)[static_cast<size_t>(next)] = res.y.head(n);
-    nodes->back() = res.y.head(n);
+  shot.ok = true;
+  shot.q_end = res.y.segment(0, n);
+  if (with_jacobian) shot.jacobian = Eigen::Map<const Eigen::MatrixXd>(res.y.data() + 2 * n, n, n);
+  if (segments > 0) {
+    for (; next <= segments; ++next) shot.nodes[static_cast<size_t>(next)] = shot.q_end;
+    shot.nodes.back() = shot.q_end;
   }
-  return true;
+  return shot;
 }
 
+// Newton's method on R(v0) = q(1; v0) - q1 with two integration accuracies: the Jacobian (and,
+// far from the answer, the residual) from the variational equations at a loose tolerance, and
+// the residual near the answer from the geodesic alone at a tight one. The Jacobian only steers
+// the step; the residual decides convergence, so only it needs full accuracy.
 PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
                               const Eigen::VectorXd& q1, const Eigen::VectorXd& v0_guess,
                               double tolerance, int segments, const StopSignal* stop) {
   constexpr int kMaxIterations = 12;
-  // The residual is measured with this integrator, so it must be well below the tolerance.
-  constexpr double kTightRtol = 1e-13;
+  constexpr double kLooseRtol = 1e-8;   // global endpoint error ~5e-10 on the paper arms
+  constexpr double kTightRtol = 1e-12;  // global endpoint error ~1e-13
+  // Below this loose residual, its integration error matters: measure it tightly.
+  constexpr double kVerifyBelow = 1e-6;
   PolishResult out;
   out.v0 = v0_guess;
-  Eigen::VectorXd q_end;
+  out.residual = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd jac;
-  std::string why;
-  if (!ShootWithSensitivity(metric, q0, out.v0, kTightRtol, stop, &q_end, &jac, &out.stop_reason,
-                            &why, &out.nodes, segments)) {
-    out.message = why;
-    out.residual = std::numeric_limits<double>::quiet_NaN();
-    return out;
-  }
-  Eigen::VectorXd r = q_end - q1;
-  out.residual = r.lpNorm<Eigen::Infinity>();
-  while (out.residual > tolerance) {
-    if (out.iterations >= kMaxIterations) {
-      out.message = "Newton shooting did not reach the tolerance in " +
-                    std::to_string(kMaxIterations) + " iterations";
+  bool jac_fresh_enough = false;
+  double previous = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd v_previous = out.v0, step_previous;
+  for (int it = 0;; ++it) {
+    Eigen::VectorXd r;
+    bool ok = true;
+    std::string why;
+    if (!jac_fresh_enough) {
+      ShotResult var = ShootGeodesic(metric, q0, out.v0, kLooseRtol, true, stop, 0);
+      if (var.stopped != StopReason::kNone) {
+        out.stop_reason = var.stopped;
+        out.message = var.why;
+        return out;
+      }
+      ok = var.ok;
+      why = var.why;
+      if (ok) {
+        jac = var.jacobian;
+        r = var.q_end - q1;
+      }
+    }
+    if (ok && (jac_fresh_enough || r.lpNorm<Eigen::Infinity>() < kVerifyBelow)) {
+      ShotResult tight = ShootGeodesic(metric, q0, out.v0, kTightRtol, false, stop, segments);
+      if (tight.stopped != StopReason::kNone) {
+        out.stop_reason = tight.stopped;
+        out.message = tight.why;
+        return out;
+      }
+      ok = tight.ok;
+      why = tight.why;
+      if (ok) {
+        r = tight.q_end - q1;
+        const double norm = r.lpNorm<Eigen::Infinity>();
+        if (norm <= tolerance) {
+          out.residual = norm;
+          out.nodes = std::move(tight.nodes);
+          out.succeeded = true;
+          return out;
+        }
+      }
+    }
+    const double norm = ok ? r.lpNorm<Eigen::Infinity>() : std::numeric_limits<double>::infinity();
+    if (ok && norm < previous) {
+      out.residual = norm;
+    } else if (it > 0 && step_previous.size() > 0 && step_previous.norm() > 1e-14) {
+      // The last step made things worse (or left the metric's domain): halve it.
+      step_previous *= 0.5;
+      out.v0 = v_previous + step_previous;
+      jac_fresh_enough = false;
+      if (step_previous.norm() > 1e-6 * (1.0 + v_previous.norm())) continue;
+      out.message = "Newton shooting stalled at endpoint residual " + std::to_string(previous);
+      out.v0 = v_previous;
+      return out;
+    } else {
+      out.message = ok ? "Newton shooting did not reduce the residual" : why;
       return out;
     }
-    ++out.iterations;
+    if (out.iterations >= kMaxIterations) {
+      out.message = "Newton shooting did not reach the tolerance in " +
+                    std::to_string(kMaxIterations) + " iterations (residual " +
+                    std::to_string(norm) + ")";
+      return out;
+    }
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(jac);
     const Eigen::VectorXd step = -lu.solve(r);
-    if (!step.allFinite() || std::abs(lu.determinant()) < 1e-300) {
+    if (!step.allFinite() || !(std::abs(lu.determinant()) > 1e-300)) {
       out.message = "shooting Jacobian is singular (conjugate point)";
       return out;
     }
-    // Damped Newton: halve the step until the residual decreases.
-    bool accepted = false;
-    for (double t = 1.0; t >= 1.0 / 64; t *= 0.5) {
-      const Eigen::VectorXd v_try = out.v0 + t * step;
-      Eigen::VectorXd q_try;
-      Eigen::MatrixXd jac_try;
-      std::vector<Eigen::VectorXd> nodes_try;
-      StopReason stopped = StopReason::kNone;
-      if (!ShootWithSensitivity(metric, q0, v_try, kTightRtol, stop, &q_try, &jac_try, &stopped,
-                                &why, &nodes_try, segments)) {
-        if (stopped != StopReason::kNone) {
-          out.stop_reason = stopped;
-          out.message = why;
-          return out;
-        }
-        continue;
-      }
-      const Eigen::VectorXd r_try = q_try - q1;
-      if (r_try.lpNorm<Eigen::Infinity>() < out.residual) {
-        out.v0 = v_try;
-        r = r_try;
-        jac = jac_try;
-        out.nodes.swap(nodes_try);
-        out.residual = r.lpNorm<Eigen::Infinity>();
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) {
-      out.message = "Newton shooting stalled at endpoint residual " + std::to_string(out.residual);
-      return out;
-    }
+    ++out.iterations;
+    previous = norm;
+    v_previous = out.v0;
+    step_previous = step;
+    out.v0 += step;
+    // Near the answer the Jacobian changes by far less than it could matter: keep it.
+    jac_fresh_enough = norm < kVerifyBelow;
   }
-  out.succeeded = true;
-  return out;
 }
 
 }  // namespace geodesic::internal

@@ -21,7 +21,7 @@ struct PolishResult {
   double residual = 0.0;  ///< max-norm of q(1; v0) - q1 for the returned v0
   StopReason stop_reason = StopReason::kNone;
   std::string message;  ///< why it failed
-  /// q(s_k) at s_k = k/segments along the final geodesic (when succeeded and segments > 0).
+  /// q(s_k) at s_k = k/segments along the final geodesic (when succeeded).
   std::vector<Eigen::VectorXd> nodes;
 };
 
@@ -30,13 +30,19 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
                               const Eigen::VectorXd& q1, const Eigen::VectorXd& v0_guess,
                               double tolerance, int segments, const StopSignal* stop);
 
-/// Integrates the geodesic and its variational equations over s in [0, 1]. Fills q(1) and
-/// J = ∂q(1)/∂v0 (n×n). Returns false with a reason when the metric became singular or the
-/// integration failed.
-bool ShootWithSensitivity(const Metric& metric, const Eigen::VectorXd& q0,
-                          const Eigen::VectorXd& v0, double rtol, const StopSignal* stop,
-                          Eigen::VectorXd* q_end, Eigen::MatrixXd* jacobian, StopReason* stopped,
-                          std::string* why, std::vector<Eigen::VectorXd>* nodes = nullptr,
-                          int segments = 0);
+struct ShotResult {
+  bool ok = false;
+  Eigen::VectorXd q_end;               ///< q(1)
+  Eigen::MatrixXd jacobian;            ///< ∂q(1)/∂v0 (with_jacobian only)
+  std::vector<Eigen::VectorXd> nodes;  ///< q(k/segments), k = 0..segments (segments > 0 only)
+  StopReason stopped = StopReason::kNone;
+  std::string why;  ///< when !ok
+};
+
+/// Integrates the geodesic from (q0, v0) over s in [0, 1] with Dormand–Prince at `rtol`, and
+/// with `with_jacobian` also its variational equations (exact, from the second derivatives of
+/// g). Fails (ok = false, why) when the metric becomes singular or the integration fails.
+ShotResult ShootGeodesic(const Metric& metric, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
+                         double rtol, bool with_jacobian, const StopSignal* stop, int segments);
 
 }  // namespace geodesic::internal
