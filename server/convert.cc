@@ -206,8 +206,11 @@ StatusOr<Sampling> SamplingFromProto(const v1::Sampling& sampling, double t_fina
     return InvalidArgumentError(field + ".count",
                                 fmt::format("must be >= 2, got {}", sampling.count()));
   }
+  // The server's cap first: it is below core's, and a cap is INVALID_ARGUMENT here.
+  if (std::isfinite(t_final) && t_final > 0) {
+    GEODESIC_RETURN_IF_ERROR(CheckSampleCap(out, t_final, limits, field));
+  }
   GEODESIC_RETURN_IF_ERROR(out.Validate(t_final, field));
-  GEODESIC_RETURN_IF_ERROR(CheckSampleCap(out, t_final, limits, field));
   return out;
 }
 
@@ -311,8 +314,8 @@ std::string ProtoFieldPath(std::string_view rpc, const std::string& core_field) 
     std::string path =
         Rewrite(core_field, std::begin(kTwoPointRewrites), std::end(kTwoPointRewrites));
     // Core indexes a guess as initial_guess[i][j]; the proto nests it as initial_guess[i].q[j].
-    static const std::regex kGuess(R"(^initial_guess\[(\d+)\]\[(\d+)\])");
-    return std::regex_replace(path, kGuess, "initial_guess[$1].q[$2]");
+    static const std::regex kGuess(R"(^initial_guess\[(\d+)\](\[\d+\])?$)");
+    return std::regex_replace(path, kGuess, "initial_guess[$1].q$2");
   }
   return core_field;
 }

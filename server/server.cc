@@ -7,6 +7,7 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/resource_quota.h>
 
+#include "geodesic/robot.h"
 #include "geodesic/trajectory.h"
 #include "geodesic/two_point.h"
 #include "logging.h"
@@ -22,7 +23,10 @@ Status ServiceLimits::Validate() const {
     return InvalidArgumentError("max_samples", fmt::format("must be in [2, {}], got {}",
                                                            Sampling::kMaxSamples, max_samples));
   }
-  if (max_dof < 1) return InvalidArgumentError("max_dof", "must be >= 1");
+  if (max_dof < 1 || max_dof > PlanarArm::kMaxJoints) {
+    return InvalidArgumentError(
+        "max_dof", fmt::format("must be in [1, {}], got {}", PlanarArm::kMaxJoints, max_dof));
+  }
   if (max_vias < 0) return InvalidArgumentError("max_vias", "must be >= 0");
   if (max_batch_size < 1) return InvalidArgumentError("max_batch_size", "must be >= 1");
   if (default_batch_size < 1 || default_batch_size > max_batch_size) {
@@ -62,6 +66,8 @@ StatusOr<std::unique_ptr<GeodesicServer>> GeodesicServer::Start(const ServerOpti
   builder.AddListeningPort(options.listen_address, grpc::InsecureServerCredentials(),
                            &server->port_);
   builder.RegisterService(&server->service_);
+  // Without this, gRPC sets SO_REUSEPORT and a second server would silently share the port.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   grpc::ResourceQuota quota("geodesic_server");
   quota.SetMaxThreads(options.threads);
   builder.SetResourceQuota(quota);

@@ -10,8 +10,8 @@
 #include <grpcpp/grpcpp.h>
 
 #include "geodesic/status.h"
-#include "service_limits.h"
 #include "service.h"
+#include "service_limits.h"
 
 namespace geodesic::server {
 

@@ -193,12 +193,21 @@ grpc::Status GeodesicServiceImpl::Shoot(grpc::ServerContext* context,
   StatusOr<int> batch = BatchSizeFromProto(request->batch_size(), limits_);
   if (!batch.ok()) return Finish(&log, ToGrpcStatus(kShoot, batch.status()));
 
+  // Malformed vectors are INVALID_ARGUMENT even when the server is busy (core checks again).
+  const VectorXd q0 = VectorFromProto(request->q0());
+  const VectorXd qd0 = VectorFromProto(request->qd0());
+  if (Status s = ValidateConfiguration(*model->metric, q0, "q0"); !s.ok()) {
+    return Finish(&log, ToGrpcStatus(kShoot, s));
+  }
+  if (Status s = ValidateFiniteVector(qd0, model->metric->dim(), "qd0"); !s.ok()) {
+    return Finish(&log, ToGrpcStatus(kShoot, s));
+  }
+
   SolveSlot slot(&in_flight_, limits_.max_concurrent_solves);
   if (!slot.acquired()) return Finish(&log, Busy(limits_.max_concurrent_solves));
   StopPolicy stop(context, limits_.max_solve_seconds);
   options->stop = &stop.signal;
-  StatusOr<ShootingResult> result = geodesic::Shoot(*model->metric, VectorFromProto(request->q0()),
-                                                    VectorFromProto(request->qd0()), *options);
+  StatusOr<ShootingResult> result = geodesic::Shoot(*model->metric, q0, qd0, *options);
   if (!result.ok()) return Finish(&log, ToGrpcStatus(kShoot, result.status()));
   log.Set("outcome", std::string(ShootingOutcomeName(result->outcome)));
   log.Set("steps", std::int64_t{result->steps});
@@ -240,6 +249,14 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
       SamplingFromProto(request->sampling(), known_duration, limits_, "sampling");
   if (!sampling.ok()) return Finish(&log, ToGrpcStatus(kSolveTwoPoint, sampling.status()));
 
+  const VectorXd q0 = VectorFromProto(request->q0());
+  const VectorXd q1 = VectorFromProto(request->q1());
+  for (const auto& [q, field] : {std::pair{&q0, "q0"}, std::pair{&q1, "q1"}}) {
+    if (Status s = ValidateConfiguration(*model->metric, *q, field); !s.ok()) {
+      return Finish(&log, ToGrpcStatus(kSolveTwoPoint, s));
+    }
+  }
+
   SolveSlot slot(&in_flight_, limits_.max_concurrent_solves);
   if (!slot.acquired()) return Finish(&log, Busy(limits_.max_concurrent_solves));
   StopPolicy stop(context, limits_.max_solve_seconds);
@@ -258,9 +275,8 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
       if (!writer->Write(response)) stop.signal.RequestCancel();
     };
   }
-  const VectorXd q0 = VectorFromProto(request->q0());
-  StatusOr<TwoPointResult> result = geodesic::SolveTwoPoint(
-      *model->metric, q0, VectorFromProto(request->q1()), *options, progress);
+  StatusOr<TwoPointResult> result =
+      geodesic::SolveTwoPoint(*model->metric, q0, q1, *options, progress);
   if (!result.ok()) return Finish(&log, ToGrpcStatus(kSolveTwoPoint, result.status()));
   log.Set("outcome", std::string(TwoPointOutcomeName(result->outcome)));
   log.Set("iterations", std::int64_t{result->iterations});
@@ -269,6 +285,13 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
     return Finish(&log, stop.Stopped(context, log.ElapsedSeconds()));
   }
 
+  // Core's baseline knows only the metric; the end-effector path (the paper's Fig. 3b) needs
+  // the robot.
+  if (result->baseline.ee_path.empty()) {
+    for (const VectorXd& q : result->baseline.path) {
+      result->baseline.ee_path.push_back(model->robot->EndEffectorPosition(q));
+    }
+  }
   v1::SolveTwoPointResponse response;
   v1::TwoPointSummary* summary = response.mutable_summary();
   TwoPointSummaryToProto(*result, summary);

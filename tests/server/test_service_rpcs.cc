@@ -1,0 +1,284 @@
+// Every RPC answered by the in-process server and checked against core's own answer for the
+// same inputs, plus the properties the stream must have (batching, summary last, FK).
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "convert.h"
+#include "geodesic/robot.h"
+#include "geodesic/shooting.h"
+#include "geodesic/two_point.h"
+#include "server_test_util.h"
+
+namespace geodesic::server::testing {
+namespace {
+
+VectorXd Vec(const google::protobuf::RepeatedField<double>& v) { return VectorFromProto(v); }
+
+class PaperShootTest : public ::testing::TestWithParam<char> {};
+
+// The paper's three cases streamed by the server equal core's Shoot on the same inputs, the
+// batches tile the trajectory, the end effector is the arm's FK and the metric speed is constant.
+TEST_P(PaperShootTest, StreamMatchesCoreShoot) {
+  TestServer ts;
+  v1::ShootRequest request = PaperShoot(GetParam());
+  request.set_batch_size(7);
+  const auto result = CallShoot(ts.stub.get(), request);
+  ASSERT_TRUE(result.status.ok()) << result.status.error_message();
+  ASSERT_FALSE(result.messages.empty());
+  ASSERT_TRUE(result.messages.back().has_summary());
+  for (size_t i = 0; i + 1 < result.messages.size(); ++i) {
+    ASSERT_TRUE(result.messages[i].has_samples()) << "only the last message is the summary";
+    EXPECT_LE(result.messages[i].samples().samples_size(), 7);
+  }
+  const std::vector<v1::Sample> samples = CollectSamples(result.messages);
+  ASSERT_EQ(samples.size(), 101u);
+  EXPECT_EQ(result.messages.size(), 15u + 1u);  // ceil(101 / 7) batches + summary
+
+  // Core, called directly.
+  const RobotPtr robot = GetParam() == 'c' ? RobotPtr(PaperPlanar3R()) : RobotPtr(PaperPlanar2R());
+  MetricSpec spec;
+  spec.kind = GetParam() == 'a'   ? MetricKind::kArcLength
+              : GetParam() == 'b' ? MetricKind::kKinetic
+                                  : MetricKind::kCombined;
+  const MetricPtr metric = *MakeRobotMetric(robot, spec);
+  ShootingOptions options;
+  options.t_final = 1.0;
+  options.sampling = Sampling::Count(101);
+  const auto core = Shoot(*metric, Vec(request.q0()), Vec(request.qd0()), options);
+  ASSERT_TRUE(core.ok());
+  ASSERT_EQ(core->samples.size(), samples.size());
+
+  const v1::ShootSummary& summary = result.messages.back().summary();
+  EXPECT_EQ(summary.outcome(), v1::SHOOT_OUTCOME_COMPLETED);
+  EXPECT_EQ(summary.sample_count(), 101);
+  EXPECT_EQ(summary.steps(), core->steps);
+  EXPECT_DOUBLE_EQ(summary.t_reached(), 1.0);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Sample& c = core->samples[i];
+    EXPECT_DOUBLE_EQ(samples[i].t(), c.t);
+    ASSERT_EQ(samples[i].q_size(), robot->dof());
+    ASSERT_EQ(samples[i].qd_size(), robot->dof());
+    for (int j = 0; j < robot->dof(); ++j) {
+      EXPECT_DOUBLE_EQ(samples[i].q(j), c.q[j]);
+      EXPECT_DOUBLE_EQ(samples[i].qd(j), c.qd[j]);
+    }
+    const Eigen::Vector3d ee = robot->EndEffectorPosition(c.q);
+    EXPECT_NEAR(samples[i].ee().x(), ee.x(), 1e-14);
+    EXPECT_NEAR(samples[i].ee().y(), ee.y(), 1e-14);
+    EXPECT_EQ(samples[i].ee().z(), 0.0);
+    // Along a geodesic q̇ᵀgq̇ is constant (integrator tolerance 1e-10).
+    EXPECT_NEAR(samples[i].speed_sq(), samples[0].speed_sq(), 1e-7 * samples[0].speed_sq());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperCases, PaperShootTest, ::testing::Values('a', 'b', 'c'));
+
+TEST(ShootRpc, StepSamplingEndsAtFinalTime) {
+  TestServer ts;
+  v1::ShootRequest request = PaperShoot('b');
+  request.set_t_final(0.95);
+  request.mutable_sampling()->set_step(0.1);
+  const auto result = CallShoot(ts.stub.get(), request);
+  ASSERT_TRUE(result.status.ok()) << result.status.error_message();
+  const auto samples = CollectSamples(result.messages);
+  ASSERT_EQ(samples.size(), 11u);  // 0, 0.1, ..., 0.9, 0.95
+  EXPECT_DOUBLE_EQ(samples.back().t(), 0.95);
+}
+
+// A two-point request streams progress (when asked), samples and a summary that agrees with
+// core's SolveTwoPoint; the samples run from q0 to the reached target over the duration.
+TEST(TwoPointRpc, StreamMatchesCoreSolve) {
+  TestServer ts;
+  v1::SolveTwoPointRequest request = SmallTwoPoint();
+  request.set_report_progress(true);
+  request.mutable_time_scaling()->set_duration(2.0);
+  request.set_batch_size(10);
+  const auto result = CallTwoPoint(ts.stub.get(), request);
+  ASSERT_TRUE(result.status.ok()) << result.status.error_message();
+  ASSERT_TRUE(result.messages.back().has_summary());
+  // Order: progress*, samples*, summary.
+  size_t i = 0;
+  int progress = 0;
+  while (i < result.messages.size() && result.messages[i].has_progress()) ++i, ++progress;
+  EXPECT_GE(progress, 1);
+  while (i < result.messages.size() && result.messages[i].has_samples()) ++i;
+  EXPECT_EQ(i + 1, result.messages.size());
+
+  const v1::TwoPointSummary& summary = result.messages.back().summary();
+  EXPECT_EQ(summary.outcome(), v1::TWO_POINT_OUTCOME_CONVERGED) << summary.message();
+  EXPECT_EQ(summary.nodes(), 32);
+
+  TwoPointOptions options;
+  options.nodes = 32;
+  options.limits = PaperPlanar2R()->limits();
+  MetricSpec spec;
+  spec.kind = MetricKind::kKinetic;
+  const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), spec);
+  const auto core = SolveTwoPoint(*metric, Vec(request.q0()), Vec(request.q1()), options);
+  ASSERT_TRUE(core.ok());
+  EXPECT_NEAR(summary.length(), core->length, 1e-12 * core->length);
+  EXPECT_NEAR(summary.energy(), core->energy, 1e-12 * core->energy);
+  EXPECT_EQ(summary.iterations(), core->iterations);
+  EXPECT_EQ(summary.polished(), core->polished);
+  EXPECT_NEAR(summary.baseline().length(), core->baseline.length, 1e-12);
+  EXPECT_LE(summary.length(), summary.baseline().length());  // a geodesic is never longer
+  ASSERT_GT(summary.baseline().path_size(), 1);
+  ASSERT_EQ(summary.baseline().ee_path_size(), summary.baseline().path_size());
+  for (int k = 0; k < summary.baseline().path_size(); ++k) {
+    const Eigen::Vector3d ee =
+        PaperPlanar2R()->EndEffectorPosition(Vec(summary.baseline().path(k).q()));
+    EXPECT_NEAR(summary.baseline().ee_path(k).x(), ee.x(), 1e-15);
+    EXPECT_NEAR(summary.baseline().ee_path(k).y(), ee.y(), 1e-15);
+  }
+  // The baseline runs from q0 to the reached target in joint space.
+  EXPECT_NEAR(summary.baseline().path(0).q(0), request.q0(0), 1e-15);
+  EXPECT_NEAR(summary.baseline().path(summary.baseline().path_size() - 1).q(1),
+              summary.q1_target(1), 1e-12);
+  ASSERT_EQ(summary.v0_size(), 2);
+  ASSERT_EQ(summary.q1_target_size(), 2);
+
+  const auto samples = CollectSamples(result.messages);
+  ASSERT_EQ(samples.size(), 51u);
+  EXPECT_EQ(summary.sample_count(), 51);
+  EXPECT_DOUBLE_EQ(summary.duration(), 2.0);
+  EXPECT_DOUBLE_EQ(samples.front().t(), 0.0);
+  EXPECT_DOUBLE_EQ(samples.back().t(), 2.0);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_NEAR(samples.front().q(j), request.q0(j), 1e-12);
+    EXPECT_NEAR(samples.back().q(j), summary.q1_target(j), 1e-8);
+  }
+  // Constant-speed parameterization over T: q̇ᵀgq̇ = (L / T)².
+  const double expected_speed_sq = std::pow(summary.length() / 2.0, 2);
+  for (const auto& s : samples)
+    EXPECT_NEAR(s.speed_sq(), expected_speed_sq, 1e-6 * expected_speed_sq);
+}
+
+TEST(TwoPointRpc, MetricSpeedScalingSetsDuration) {
+  TestServer ts;
+  v1::SolveTwoPointRequest request = SmallTwoPoint(v1::METRIC_KIND_ARC_LENGTH);
+  request.mutable_time_scaling()->set_metric_speed(0.5);
+  const auto result = CallTwoPoint(ts.stub.get(), request);
+  ASSERT_TRUE(result.status.ok()) << result.status.error_message();
+  const v1::TwoPointSummary& summary = result.messages.back().summary();
+  EXPECT_NEAR(summary.duration(), summary.length() / 0.5, 1e-12 * summary.duration());
+  // No progress unless asked.
+  for (const auto& m : result.messages) EXPECT_FALSE(m.has_progress());
+}
+
+TEST(TwoPointRpc, IterationCapIsAnOutcomeNotAnError) {
+  TestServer ts;
+  v1::SolveTwoPointRequest request = SmallTwoPoint();
+  request.mutable_options()->set_max_iterations(1);
+  request.mutable_options()->set_polish(false);
+  const auto result = CallTwoPoint(ts.stub.get(), request);
+  ASSERT_TRUE(result.status.ok()) << result.status.error_message();
+  const v1::TwoPointSummary& summary = result.messages.back().summary();
+  EXPECT_EQ(summary.outcome(), v1::TWO_POINT_OUTCOME_ITERATION_LIMIT) << summary.message();
+  EXPECT_FALSE(summary.message().empty());
+}
+
+TEST(EvaluateMetricRpc, MatchesCoreAndInverts) {
+  TestServer ts;
+  v1::EvaluateMetricRequest request;
+  request.mutable_robot()->set_builtin_name("planar3r");
+  request.mutable_metric()->set_kind(v1::METRIC_KIND_KINETIC);
+  for (double q : {0.3, -0.7, 1.1}) request.add_q(q);
+  request.set_include_derivatives(true);
+  grpc::ClientContext context;
+  v1::EvaluateMetricResponse response;
+  ASSERT_TRUE(ts.stub->EvaluateMetric(&context, request, &response).ok());
+
+  MetricSpec spec;
+  spec.kind = MetricKind::kKinetic;
+  const MetricPtr metric = *MakeRobotMetric(PaperPlanar3R(), spec);
+  const VectorXd q = Vec(request.q());
+  MetricEval eval;
+  eval.Resize(3, 1);
+  metric->Evaluate(q, 1, &eval);
+  const auto gamma = ChristoffelSymbols(*metric, q);
+  ASSERT_TRUE(gamma.ok());
+
+  ASSERT_TRUE(response.positive_definite());
+  ASSERT_EQ(response.g().rows(), 3);
+  ASSERT_EQ(response.g().cols(), 3);
+  ASSERT_EQ(response.g_inv().data_size(), 9);
+  ASSERT_EQ(response.christoffel_size(), 3);
+  ASSERT_EQ(response.dg_size(), 3);
+  Eigen::Matrix3d g, g_inv;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      g(i, j) = response.g().data(3 * i + j);
+      g_inv(i, j) = response.g_inv().data(3 * i + j);
+      EXPECT_EQ(g(i, j), eval.g(i, j));
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(response.christoffel(i).data(3 * j + k), (*gamma)[i](j, k));
+        EXPECT_EQ(response.dg(k).data(3 * i + j), eval.dg[k](i, j));
+      }
+    }
+  }
+  EXPECT_LT((g * g_inv - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_GT(response.rcond(), 0.0);
+  const Eigen::Vector3d ee = PaperPlanar3R()->EndEffectorPosition(q);
+  EXPECT_NEAR(response.end_effector().x(), ee.x(), 1e-15);
+  EXPECT_FALSE(response.description().empty());
+}
+
+// The arc-length metric of a planar 3R arm has rank 2: reported, not an error.
+TEST(EvaluateMetricRpc, SingularMetricIsReportedNotAnError) {
+  TestServer ts;
+  v1::EvaluateMetricRequest request;
+  request.mutable_robot()->set_builtin_name("planar3r");
+  request.mutable_metric()->set_kind(v1::METRIC_KIND_ARC_LENGTH);
+  for (double q : {0.3, -0.7, 1.1}) request.add_q(q);
+  grpc::ClientContext context;
+  v1::EvaluateMetricResponse response;
+  ASSERT_TRUE(ts.stub->EvaluateMetric(&context, request, &response).ok());
+  EXPECT_FALSE(response.positive_definite());
+  EXPECT_FALSE(response.message().empty());
+  EXPECT_EQ(response.christoffel_size(), 0);
+  EXPECT_EQ(response.g().data_size(), 9);
+}
+
+TEST(ListRobotsRpc, ListsThePaperArms) {
+  TestServer ts;
+  grpc::ClientContext context;
+  v1::ListRobotsResponse response;
+  ASSERT_TRUE(ts.stub->ListRobots(&context, v1::ListRobotsRequest(), &response).ok());
+  ASSERT_EQ(response.robots_size(), 2);
+  EXPECT_EQ(response.robots(0).name(), "planar2r");
+  EXPECT_EQ(response.robots(0).dof(), 2);
+  EXPECT_EQ(response.robots(1).name(), "planar3r");
+  EXPECT_EQ(response.robots(1).dof(), 3);
+  for (const auto& robot : response.robots()) {
+    ASSERT_EQ(robot.planar().link_lengths_size(), robot.dof());
+    ASSERT_EQ(robot.planar().tip_masses_size(), robot.dof());
+    for (double l : robot.planar().link_lengths()) EXPECT_EQ(l, 1.0);
+    for (double m : robot.planar().tip_masses()) EXPECT_EQ(m, 1.0);
+    EXPECT_FALSE(robot.planar().has_limits());
+  }
+}
+
+// A custom planar chain given by parameters behaves as the same arm built in core.
+TEST(ShootRpc, PlanarChainEqualsBuiltinWithSameParameters) {
+  TestServer ts;
+  v1::ShootRequest builtin = PaperShoot('b');
+  v1::ShootRequest custom = builtin;
+  v1::PlanarChain* chain = custom.mutable_robot()->mutable_planar();
+  for (int i = 0; i < 2; ++i) {
+    chain->add_link_lengths(1.0);
+    chain->add_tip_masses(1.0);
+  }
+  const auto a = CallShoot(ts.stub.get(), builtin);
+  const auto b = CallShoot(ts.stub.get(), custom);
+  ASSERT_TRUE(a.status.ok());
+  ASSERT_TRUE(b.status.ok()) << b.status.error_message();
+  const auto sa = CollectSamples(a.messages), sb = CollectSamples(b.messages);
+  ASSERT_EQ(sa.size(), sb.size());
+  for (size_t i = 0; i < sa.size(); ++i) EXPECT_EQ(sa[i].q(1), sb[i].q(1));
+}
+
+}  // namespace
+}  // namespace geodesic::server::testing
