@@ -19,7 +19,7 @@ RUN apt-get -o Acquire::Languages=none update \
  && apt-get install -y --no-install-recommends \
       g++ cmake ninja-build pkg-config ccache \
       libeigen3-dev coinor-libipopt-dev \
-      libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc \
+      libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc grpc-proto \
       libspdlog-dev libfmt-dev libcli11-dev \
  && rm -rf /var/lib/apt/lists/*
 
