@@ -10,3 +10,6 @@ target_link_libraries(geodesic_server_lib
 
 add_executable(geodesic_server main.cc)
 target_link_libraries(geodesic_server PRIVATE geodesic_server_lib CLI11::CLI11 geodesic_warnings)
+# GCC 12 reports a -Wnull-dereference false positive inside CLI11's inlined std::vector<string>
+# code (CLI/StringTools.hpp, detail::split); it is not in our code.
+set_source_files_properties(main.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

@@ -1,0 +1,160 @@
+// Service overhead: small two-point requests (2R kinetic, N = 32, 101 samples) through the gRPC
+// server over loopback TCP at concurrency 1, 2 and 8, against the same work called directly in
+// core (SolveTwoPoint + SampleTwoPoint + end-effector positions) in the same run.
+//
+//   ninja -C build-server bench_service
+//   build-server/tests/bench/bench_service 2>/dev/null    # the server logs one line per request
+//
+// Counters: rps (requests per second, all threads), p50_ms / p99_ms (per-request latency over
+// all threads). Note: core serializes Ipopt solves process-wide (Ipopt 3.11 + MUMPS are not
+// thread-safe), so concurrency raises throughput only by overlapping the non-Ipopt parts.
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <grpcpp/grpcpp.h>
+
+#include "geodesic/robot.h"
+#include "geodesic/two_point.h"
+#include "geodesic/v1/geodesic.grpc.pb.h"
+#include "logging.h"
+#include "server.h"
+
+namespace geodesic::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const VectorXd& Q0() {
+  static const VectorXd q =
+      (VectorXd(2) << std::numbers::pi / 6, 2 * std::numbers::pi / 3).finished();
+  return q;
+}
+const VectorXd& Q1() {
+  static const VectorXd q = (VectorXd(2) << std::numbers::pi / 2, std::numbers::pi / 4).finished();
+  return q;
+}
+constexpr int kNodes = 32;
+constexpr int kSamples = 101;
+
+v1::SolveTwoPointRequest Request() {
+  v1::SolveTwoPointRequest r;
+  r.mutable_robot()->set_builtin_name("planar2r");
+  r.mutable_metric()->set_kind(v1::METRIC_KIND_KINETIC);
+  r.mutable_q0()->Add(Q0().data(), Q0().data() + 2);
+  r.mutable_q1()->Add(Q1().data(), Q1().data() + 2);
+  r.set_nodes(kNodes);
+  r.mutable_sampling()->set_count(kSamples);
+  return r;
+}
+
+// Per-request latencies of one benchmark run, from all its threads.
+struct Latencies {
+  std::mutex mutex;
+  std::vector<double> ms;
+  void Add(double v) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ms.push_back(v);
+  }
+  // Called by thread 0 after the loop: every thread's samples are in (the loop ends on a barrier).
+  void Report(benchmark::State& state) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (ms.empty()) return;
+    std::sort(ms.begin(), ms.end());
+    const auto at = [&](double p) {
+      return ms[static_cast<size_t>(p * static_cast<double>(ms.size() - 1))];
+    };
+    state.counters["p50_ms"] = at(0.50);
+    state.counters["p99_ms"] = at(0.99);
+  }
+};
+
+void SetRate(benchmark::State& state) {
+  state.counters["rps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_CoreTwoPoint(benchmark::State& state) {
+  static Latencies latencies;
+  if (state.thread_index() == 0) latencies.ms.clear();
+  const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
+  TwoPointOptions options;
+  options.nodes = kNodes;
+  options.limits = PaperPlanar2R()->limits();
+  for (auto _ : state) {
+    const auto start = Clock::now();
+    auto result = SolveTwoPoint(*metric, Q0(), Q1(), options);
+    auto samples =
+        SampleTwoPoint(*metric, *result, Q0(), TimeScaling{1.0, 0.0}, Sampling::Count(kSamples));
+    AttachEndEffector(*PaperPlanar2R(), &*samples);
+    benchmark::DoNotOptimize(samples->back().q[0]);
+    latencies.Add(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    if (result->outcome != TwoPointOutcome::kConverged) state.SkipWithError("not converged");
+  }
+  SetRate(state);
+  if (state.thread_index() == 0) latencies.Report(state);
+}
+
+GeodesicServer& Server() {
+  static GeodesicServer* server = [] {
+    ConfigureLogging(spdlog::level::info, LogFormat::kText);
+    ServerOptions options;
+    options.listen_address = "127.0.0.1:0";
+    options.threads = 32;
+    options.limits.max_concurrent_solves = 16;
+    return GeodesicServer::Start(options)->release();
+  }();
+  return *server;
+}
+
+std::shared_ptr<grpc::Channel> Channel() {
+  static const auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(Server().port()),
+                                                  grpc::InsecureChannelCredentials());
+  return channel;
+}
+
+void BM_ServiceTwoPoint(benchmark::State& state) {
+  static Latencies latencies;
+  if (state.thread_index() == 0) latencies.ms.clear();
+  auto stub = v1::GeodesicService::NewStub(Channel());
+  const v1::SolveTwoPointRequest request = Request();
+  v1::SolveTwoPointResponse response;
+  for (auto _ : state) {
+    const auto start = Clock::now();
+    grpc::ClientContext context;
+    auto reader = stub->SolveTwoPoint(&context, request);
+    int samples = 0;
+    bool converged = false;
+    while (reader->Read(&response)) {
+      if (response.has_samples()) samples += response.samples().samples_size();
+      if (response.has_summary()) {
+        converged = response.summary().outcome() == v1::TWO_POINT_OUTCOME_CONVERGED;
+      }
+    }
+    const grpc::Status status = reader->Finish();
+    latencies.Add(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    if (!status.ok() || !converged || samples != kSamples) state.SkipWithError("request failed");
+  }
+  SetRate(state);
+  if (state.thread_index() == 0) latencies.Report(state);
+}
+
+BENCHMARK(BM_CoreTwoPoint)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_ServiceTwoPoint)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0)
+    ->Threads(1)
+    ->Threads(2)
+    ->Threads(8);
+BENCHMARK(BM_CoreTwoPoint)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0)->Threads(2);
+
+}  // namespace
+}  // namespace geodesic::server
+
+BENCHMARK_MAIN();
