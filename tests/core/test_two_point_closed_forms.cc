@@ -153,7 +153,7 @@ TEST(TwoPoint, UnpolishedNodeErrorIsSecondOrder) {
   }
 }
 
-TEST(SampleTwoPoint, PolishedSamplesHaveConstantMetricSpeed) {
+TEST(TwoPointSample, PolishedSamplesHaveConstantMetricSpeed) {
   const MetricPtr metric = RobotMetric(PaperPlanar3R(), MetricKind::kCombined);
   const VectorXd q0 = Vec({0.0, 0.0, 0.0}), q1 = Vec({0.5, 0.4, -0.3});
   const auto result = SolveTwoPoint(*metric, q0, q1, {});
@@ -169,7 +169,7 @@ TEST(SampleTwoPoint, PolishedSamplesHaveConstantMetricSpeed) {
   for (const Sample& s : *samples) EXPECT_NEAR(s.speed_sq, 0.25, 1e-9);
 }
 
-TEST(SampleTwoPoint, UnpolishedSamplesInterpolateTheNodes) {
+TEST(TwoPointSample, UnpolishedSamplesInterpolateTheNodes) {
   const MetricPtr metric = RobotMetric(PaperPlanar2R(), MetricKind::kKinetic);
   const VectorXd q0 = Vec({0.3, 1.0}), q1 = Vec({-0.4, 1.8});
   TwoPointOptions options;

@@ -45,7 +45,7 @@ VectorXd RandomNodes(std::mt19937_64& rng, int n, int segments) {
   return x;
 }
 
-TEST(DiscreteEnergy, GradientMatchesCentralDifferences) {
+TEST(TwoPointEnergy, GradientMatchesCentralDifferences) {
   auto rng = SeededRng(20261213);
   for (const NamedMetric& m : Metrics()) {
     SCOPED_TRACE(m.name);
@@ -71,7 +71,7 @@ TEST(DiscreteEnergy, GradientMatchesCentralDifferences) {
   }
 }
 
-TEST(DiscreteEnergy, HessianBlocksMatchDifferencesOfTheGradient) {
+TEST(TwoPointEnergy, HessianBlocksMatchDifferencesOfTheGradient) {
   auto rng = SeededRng(7);
   for (const NamedMetric& m : Metrics()) {
     SCOPED_TRACE(m.name);
@@ -149,7 +149,7 @@ internal::IpoptRun RunChecker(const Metric& metric, std::mt19937_64& rng) {
   return internal::SolveEnergyWithIpopt(p, s);
 }
 
-TEST(EnergyNlp, PassesIpoptSecondOrderDerivativeChecker) {
+TEST(TwoPointIpopt, PassesIpoptSecondOrderDerivativeChecker) {
   auto rng = SeededRng(99);
   for (const NamedMetric& m : Metrics()) {
     SCOPED_TRACE(m.name);
@@ -158,7 +158,7 @@ TEST(EnergyNlp, PassesIpoptSecondOrderDerivativeChecker) {
   }
 }
 
-TEST(EnergyNlp, DerivativeCheckerCatchesAWrongGradient) {
+TEST(TwoPointIpopt, DerivativeCheckerCatchesAWrongGradient) {
   auto rng = SeededRng(99);
   const WrongDerivativeMetric wrong(Kinetic2R());
   const internal::IpoptRun run = RunChecker(wrong, rng);
@@ -167,7 +167,7 @@ TEST(EnergyNlp, DerivativeCheckerCatchesAWrongGradient) {
 
 // The midpoint rule is second order: on a fixed smooth curve (the joint-space straight line) the
 // discrete energy approaches the exact integral (Gauss–Legendre baseline) 4× closer per doubling.
-TEST(DiscreteEnergy, MidpointRuleIsSecondOrder) {
+TEST(TwoPointEnergy, MidpointRuleIsSecondOrder) {
   const MetricPtr metric = Kinetic2R();
   VectorXd q0(2), q1(2);
   q0 << std::numbers::pi / 6, 2 * std::numbers::pi / 3;
