@@ -2,6 +2,7 @@
 
 #include "geodesic/baseline.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -20,6 +21,34 @@ constexpr std::array<double, 5> kGaussWeights = {0.2369268850561891, 0.478628670
                                                  0.5688888888888889, 0.4786286704993665,
                                                  0.2369268850561891};
 constexpr int kMaxSegments = 1'000'000;
+constexpr double kMaxRelativeQuadratureError = 1e-6;
+
+struct Quadrature {
+  double length = 0.0, energy = 0.0;
+};
+
+// Composite Gauss–Legendre over `segments` equal panels of s in [0, 1].
+Quadrature Integrate(const Metric& metric, const VectorRef& q0, const VectorXd& dq, int segments) {
+  const int n = metric.dim();
+  MetricEval eval;
+  eval.Resize(n, 0);
+  VectorXd q(n);
+  Quadrature out;
+  const double panel = 1.0 / segments;
+  for (int p = 0; p < segments; ++p) {
+    const double mid = (p + 0.5) * panel;
+    for (size_t i = 0; i < kGaussNodes.size(); ++i) {
+      q = q0 + (mid + 0.5 * panel * kGaussNodes[i]) * dq;
+      metric.Evaluate(q, 0, &eval);
+      // A PSD metric may round to a tiny negative quadratic form; it is a zero speed.
+      const double speed_sq = std::max(0.0, dq.dot(eval.g * dq));
+      const double w = 0.5 * panel * kGaussWeights[i];
+      out.length += w * std::sqrt(speed_sq);
+      out.energy += w * 0.5 * speed_sq;
+    }
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -45,34 +74,30 @@ StatusOr<BaselineResult> JointInterpolationBaseline(const Metric& metric, const 
                                              std::to_string(metric.dim()));
   }
 
-  const int n = metric.dim();
   const VectorXd dq = q1 - q0;
-  MetricEval eval;
-  VectorXd q(n);
-  double length = 0.0, energy = 0.0;
-  const double panel = 1.0 / segments;
-  for (int p = 0; p < segments; ++p) {
-    const double mid = (p + 0.5) * panel;
-    for (size_t i = 0; i < kGaussNodes.size(); ++i) {
-      const double s = mid + 0.5 * panel * kGaussNodes[i];
-      q = q0 + s * dq;
-      eval.Resize(n, 0);
-      metric.Evaluate(q, 0, &eval);
-      // A PSD metric may round to a tiny negative quadratic form; it is a zero speed.
-      const double speed_sq = std::max(0.0, dq.dot(eval.g * dq));
-      const double w = 0.5 * panel * kGaussWeights[i];
-      length += w * std::sqrt(speed_sq);
-      energy += w * 0.5 * speed_sq;
-    }
-  }
-  if (!std::isfinite(length) || !std::isfinite(energy)) {
+  const Quadrature fine = Integrate(metric, q0, dq, segments);
+  // The same rule on half the panels estimates the quadrature error: a singular point on the
+  // path (an infinite metric between two nodes) shows up as disagreement, not as a finite
+  // wrong answer.
+  const Quadrature coarse = Integrate(metric, q0, dq, std::max(1, segments / 2));
+  if (!std::isfinite(fine.length) || !std::isfinite(fine.energy) || !std::isfinite(coarse.length)) {
     return FailedPreconditionError(
         "q1", metric.Describe() + " is not finite along the joint interpolation");
   }
+  const double error = std::abs(fine.length - coarse.length);
+  if (error > kMaxRelativeQuadratureError * std::max(fine.length, 1e-300) && error > 1e-300) {
+    return FailedPreconditionError(
+        "q1", "length of the joint interpolation under " + metric.Describe() +
+                  " does not converge (" + std::to_string(segments) + " vs " +
+                  std::to_string(std::max(1, segments / 2)) +
+                  " panels: " + std::to_string(fine.length) + " vs " +
+                  std::to_string(coarse.length) + "); the metric is probably singular on the path");
+  }
 
   BaselineResult result;
-  result.length = length;
-  result.energy = energy;
+  result.length = fine.length;
+  result.energy = fine.energy;
+  result.quadrature_error = error;
   result.path.reserve(samples);
   for (int i = 0; i < samples; ++i) {
     const double s = static_cast<double>(i) / (samples - 1);

@@ -7,6 +7,7 @@
 // a 2D suffix sum of a pair matrix. ∂(φ_j − φ_k)/∂θ_c = [c<=j] − [c<=k], so each derivative
 // order only swaps cos for −sin / −cos and multiplies by that ±1 factor: exact and closed form.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -169,12 +170,18 @@ void PlanarArm::WeightedMetric(const VectorRef& q, const double* weights, int or
                                MetricEval* out) const {
   const int n = dof();
   out->Resize(n, order);
-  std::array<double, kMaxJoints> cs{}, sn{}, tail{};
-  double phi = 0.0;
-  for (int j = 0; j < n; ++j) {
-    phi += q[j];
-    cs[j] = std::cos(phi);
-    sn[j] = std::sin(phi);
+  // Uninitialised on purpose: only the first n entries are used (zeroing 64 would cost more
+  // than the whole evaluation of a 2R arm).
+  std::array<double, kMaxJoints> cs, sn, tail;
+  // g depends on angle differences only, so θ_1 drops out: use ψ_j = φ_j − θ_1 (ψ_1 = 0) and
+  // save one sincos per evaluation.
+  double psi = 0.0;
+  cs[0] = 1.0;
+  sn[0] = 0.0;
+  for (int j = 1; j < n; ++j) {
+    psi += q[j];
+    cs[j] = std::cos(psi);
+    sn[j] = std::sin(psi);
   }
   double acc = 0.0;
   for (int p = n - 1; p >= 0; --p) tail[p] = (acc += weights[p]);
@@ -209,7 +216,8 @@ void PlanarArm::WeightedMetric(const VectorRef& q, const double* weights, int or
 }
 
 void PlanarArm::ArcLengthMetric(const VectorRef& q, int order, MetricEval* out) const {
-  std::array<double, kMaxJoints> w{};
+  std::array<double, kMaxJoints> w;
+  std::fill_n(w.begin(), dof(), 0.0);
   w[dof() - 1] = 1.0;
   WeightedMetric(q, w.data(), order, out);
 }
@@ -220,7 +228,7 @@ void PlanarArm::KineticMetric(const VectorRef& q, int order, MetricEval* out) co
 
 void PlanarArm::CombinedMetric(const VectorRef& q, double c, double d, int order,
                                MetricEval* out) const {
-  std::array<double, kMaxJoints> w{};
+  std::array<double, kMaxJoints> w;
   const int n = dof();
   for (int i = 0; i < n; ++i) w[i] = d * masses_[i];
   w[n - 1] += c;

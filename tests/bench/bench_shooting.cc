@@ -1,0 +1,84 @@
+// Shooting benchmarks: the paper's three cases at rtol 1e-10 (atol 1e-12), 101 samples.
+//
+//   ninja -C build-core bench_shooting && build-core/tests/bench/bench_shooting
+//
+// Counters: steps (accepted), rejected, evals (metric evaluations) and samples per solve.
+
+#include <numbers>
+
+#include <benchmark/benchmark.h>
+
+#include "geodesic/metric.h"
+#include "geodesic/robot.h"
+#include "geodesic/shooting.h"
+
+namespace geodesic {
+namespace {
+
+struct Case {
+  MetricPtr metric;
+  VectorXd q0, qd0;
+};
+
+Case PaperCase(char which) {
+  const VectorXd q0ab = (VectorXd(2) << std::numbers::pi / 6, 2 * std::numbers::pi / 3).finished();
+  switch (which) {
+    case 'a':
+      return {*MakeRobotMetric(PaperPlanar2R(), {MetricKind::kArcLength}), q0ab, VectorXd::Ones(2)};
+    case 'b':
+      return {*MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic}), q0ab, VectorXd::Ones(2)};
+    default:
+      return {*MakeRobotMetric(PaperPlanar3R(), {MetricKind::kCombined, 1, 1}), VectorXd::Zero(3),
+              VectorXd::Ones(3)};
+  }
+}
+
+void RunShoot(benchmark::State& state, char which, double t_final, bool exact_samples) {
+  const Case c = PaperCase(which);
+  ShootingOptions o;
+  o.t_final = t_final;
+  o.sampling = Sampling::Count(static_cast<int>(state.range(0)));
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
+  o.exact_samples = exact_samples;
+  ShootingResult last;
+  for (auto _ : state) {
+    StatusOr<ShootingResult> r = Shoot(*c.metric, c.q0, c.qd0, o);
+    if (!r.ok()) {
+      state.SkipWithError(r.status().ToString().c_str());
+      return;
+    }
+    last = std::move(*r);
+    benchmark::DoNotOptimize(last.samples.data());
+  }
+  state.counters["steps"] = static_cast<double>(last.steps);
+  state.counters["rejected"] = static_cast<double>(last.rejected_steps);
+  state.counters["evals"] = static_cast<double>(last.metric_evaluations);
+  state.counters["samples"] = static_cast<double>(last.samples.size());
+  state.counters["t_reached"] = last.t_reached;
+}
+
+// Case (a) to t = 1.2 (regular part) and to t = 3 (stops at the workspace boundary, t ≈ 1.33).
+BENCHMARK_CAPTURE(RunShoot, case_a_arclength_2R_t1_2, 'a', 1.2, true)->Arg(101);
+BENCHMARK_CAPTURE(RunShoot, case_a_arclength_2R_t3_singular, 'a', 3.0, true)->Arg(101);
+BENCHMARK_CAPTURE(RunShoot, case_b_kinetic_2R_t3, 'b', 3.0, true)->Arg(2)->Arg(101);
+BENCHMARK_CAPTURE(RunShoot, case_b_kinetic_2R_t3_dense_only, 'b', 3.0, false)->Arg(101);
+BENCHMARK_CAPTURE(RunShoot, case_c_combined_3R_t3, 'c', 3.0, true)->Arg(2)->Arg(101);
+
+// The hot path alone: one geodesic acceleration (metric + derivatives, Cholesky, solve).
+void GeodesicAccelerationOnly(benchmark::State& state, char which) {
+  const Case c = PaperCase(which);
+  GeometryWorkspace ws;
+  VectorXd acc;
+  for (auto _ : state) {
+    GeodesicAcceleration(*c.metric, c.q0, c.qd0, &ws, &acc);
+    benchmark::DoNotOptimize(acc.data());
+  }
+}
+BENCHMARK_CAPTURE(GeodesicAccelerationOnly, kinetic_2R, 'b');
+BENCHMARK_CAPTURE(GeodesicAccelerationOnly, combined_3R, 'c');
+
+}  // namespace
+}  // namespace geodesic
+
+BENCHMARK_MAIN();
