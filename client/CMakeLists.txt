@@ -46,3 +46,6 @@ set_target_properties(geodesic_cli PROPERTIES OUTPUT_NAME geodesic)
 target_link_libraries(geodesic_cli PRIVATE geodesic_cli_format geodesic_proto
                       geodesic_cli_health_proto CLI11::CLI11 gRPC::grpc++ geodesic_warnings)
 install(TARGETS geodesic_cli RUNTIME DESTINATION bin)
+# GCC 12 reports a false -Wnull-dereference inside CLI11's own CLI::detail::split (inlined into
+# main.cc's parse); the warning is in the library header, not in our code.
+set_source_files_properties(main.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

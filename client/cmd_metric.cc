@@ -19,6 +19,7 @@ struct MetricFlags {
   ModelOptions model;
   std::string q;
   bool derivatives = false;
+  bool print_request = false;
 };
 
 void PrintMatrix(const std::string& name, const v1::Matrix& m, std::ostream& out) {
@@ -126,6 +127,10 @@ int RunMetric(const MetricFlags& f) {
   }
   for (double v : q) request.add_q(v);
   request.set_include_derivatives(f.derivatives);
+  if (f.print_request) {
+    std::cout << ToJsonLine(request) << '\n';
+    return kExitOk;
+  }
   int exit_code = kExitOk;
   std::shared_ptr<grpc::Channel> channel = Connect(f.connection, &exit_code);
   if (!channel) return exit_code;
@@ -148,6 +153,8 @@ void AddMetricCommand(CLI::App* parent, CommandAction* run) {
                   "Configuration, rad (deg with --degrees), comma-separated; with --example the "
                   "paper's q0");
   app->add_flag("--derivatives", flags->derivatives, "Also print ∂g/∂q_k");
+  app->add_flag("--print-request", flags->print_request,
+                "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunMetric(*flags); }; });
 }
 

@@ -29,6 +29,7 @@ struct ShootFlags {
   int batch_size = 0;
   int rows = 11;
   std::string plot;
+  bool print_request = false;
   CLI::App* app = nullptr;
 };
 
@@ -162,6 +163,10 @@ int RunShoot(const ShootFlags& f) {
   if (app.count("--max-steps")) request.set_max_steps(f.max_steps);
   request.set_batch_size(f.batch_size);
 
+  if (f.print_request) {
+    std::cout << ToJsonLine(request) << '\n';
+    return kExitOk;
+  }
   int exit_code = kExitOk;
   std::shared_ptr<grpc::Channel> channel = Connect(f.connection, &exit_code);
   if (!channel) return exit_code;
@@ -208,6 +213,8 @@ void AddShootCommand(CLI::App* parent, CommandAction* run) {
                   "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
                   "end-effector path with the joint-interpolation baseline (Fig. 3a vs 3b) and "
                   "the metric speed");
+  app->add_flag("--print-request", flags->print_request,
+                "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunShoot(*flags); }; });
 }
 

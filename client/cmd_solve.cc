@@ -33,6 +33,7 @@ struct SolveFlags {
   int batch_size = 0;
   int rows = 11;
   std::string plot;
+  bool print_request = false;
   std::string progress = "auto";
   CLI::App* app = nullptr;
 };
@@ -244,7 +245,7 @@ int RunSolve(const SolveFlags& f) {
     request.mutable_time_scaling()->set_metric_speed(f.metric_speed);
   } else {
     request.mutable_time_scaling()->set_duration(app.count("--duration") ? f.duration
-                                                 : ex                    ? ex->t_final
+                                                 : ex                    ? ex->solve_duration
                                                                          : 1.0);
   }
   request.set_report_progress(
@@ -252,6 +253,10 @@ int RunSolve(const SolveFlags& f) {
       (f.progress == "auto" && f.connection.repeat == 1 && isatty(STDERR_FILENO)));
   request.set_batch_size(f.batch_size);
 
+  if (f.print_request) {
+    std::cout << ToJsonLine(request) << '\n';
+    return kExitOk;
+  }
   int exit_code = kExitOk;
   std::shared_ptr<grpc::Channel> channel = Connect(f.connection, &exit_code);
   if (!channel) return exit_code;
@@ -275,8 +280,9 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
                   "Start configuration, rad (deg with --degrees), comma-separated; pi allowed");
   app->add_option("--q1", flags->q1,
                   "Goal configuration, rad (deg with --degrees), comma-separated. With --example "
-                  "the default is q(1 s) of the paper's initial-value geodesic, so the solve "
-                  "recovers the paper's qd0 as v0");
+                  "the default is q(T) of the paper's initial-value geodesic (T = 1 s for a, b; "
+                  "0.25 s for c, also the default --duration), so the solve recovers the "
+                  "paper's qd0 as v0 / T");
   app->add_option("--nodes,-N", flags->nodes,
                   "N, number of segments of the discretization (nodes q_0..q_N), >= 2")
       ->capture_default_str();
@@ -322,6 +328,8 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
                   "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
                   "end-effector path with the joint-interpolation baseline overlaid (Fig. 3a vs "
                   "3b) and the metric speed");
+  app->add_flag("--print-request", flags->print_request,
+                "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunSolve(*flags); }; });
 }
 

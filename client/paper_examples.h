@@ -20,9 +20,11 @@ struct PaperExample {
   /// Time span of the shooting example, s. The paper does not state it; 1 s keeps case (a) well
   /// inside the workspace (its straight end-effector line reaches the boundary at t ≈ 1.33 s).
   double t_final = 1.0;
-  /// Two-point version: q1 = q(t_final) of the paper's initial-value geodesic, so the solve
-  /// must recover qd0 (see the definition in paper_examples.cc for where the digits come from).
+  /// Two-point version: q1 = q(solve_duration) of the paper's initial-value geodesic, solved
+  /// with that duration, so the solve must recover qd0 (paper_examples.cc says where the digits
+  /// come from).
   std::vector<double> q1;
+  double solve_duration = 1.0;  ///< s
 };
 
 /// All three examples, in order a, b, c.
