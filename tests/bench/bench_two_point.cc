@@ -1,0 +1,147 @@
+// Two-point solver benchmarks: 2R kinetic for N = 16..512 (polished and unpolished), 3R combined
+// at N = 64. Counters: Ipopt and polish iterations, accuracy, and where the time goes.
+//
+// Besides the Google Benchmark mode, `bench_two_point --compare q0a q0b q1a q1b [reps]` solves one
+// 2R kinetic case and prints one JSON line (tests/compare_scipy.py uses it).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "geodesic/robot.h"
+#include "geodesic/shooting.h"
+#include "geodesic/two_point.h"
+
+namespace geodesic {
+namespace {
+
+struct Problem {
+  MetricPtr metric;
+  VectorXd q0, q1, v0_true;
+  bool v0_is_answer = true;  ///< the shot geodesic is the shortest one
+};
+
+// Paper case (b), shot to s = 1 at rtol 1e-13: the BVP whose answer is v0 = (1, 1).
+Problem Kinetic2R() {
+  Problem p;
+  p.metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
+  p.q0 = VectorXd(2);
+  p.q0 << std::numbers::pi / 6, 2 * std::numbers::pi / 3;
+  p.v0_true = VectorXd::Ones(2);
+  ShootingOptions o;
+  o.sampling = Sampling::Count(2);
+  o.rtol = 1e-13;
+  o.atol = 1e-15;
+  p.q1 = Shoot(*p.metric, p.q0, p.v0_true, o)->samples.back().q;
+  return p;
+}
+
+// Paper case (c) (3R combined, c = d = 1, q0 = 0, v0 = (1, 1, 1)) shot to s = 1. That geodesic
+// is not the shortest between its ends (the solver finds one of length 8.2295 < 9.0554, and
+// verifies it by shooting), so v0 is not the answer here.
+Problem Combined3R() {
+  Problem p;
+  p.metric = *MakeRobotMetric(PaperPlanar3R(), {MetricKind::kCombined, 1.0, 1.0});
+  p.q0 = VectorXd::Zero(3);
+  p.v0_true = VectorXd::Ones(3);
+  p.v0_is_answer = false;
+  ShootingOptions o;
+  o.sampling = Sampling::Count(2);
+  o.rtol = 1e-13;
+  o.atol = 1e-15;
+  p.q1 = Shoot(*p.metric, p.q0, p.v0_true, o)->samples.back().q;
+  return p;
+}
+
+void Run(benchmark::State& state, const Problem& p, bool polish) {
+  TwoPointOptions options;
+  options.nodes = static_cast<int>(state.range(0));
+  options.polish = polish;
+  TwoPointResult r;
+  double ipopt = 0, metric = 0, polish_s = 0;
+  for (auto _ : state) {
+    r = *SolveTwoPoint(*p.metric, p.q0, p.q1, options);
+    ipopt += r.timings.ipopt_s;
+    metric += r.timings.metric_s;
+    polish_s += r.timings.polish_s;
+    benchmark::DoNotOptimize(r.length);
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["ipopt_iters"] = r.iterations;
+  state.counters["polish_iters"] = r.polish_iterations;
+  state.counters["polished"] = r.polish_succeeded;
+  // Accuracy: error of v0 against the known answer, and the endpoint residual (polished) or
+  // the N vs N/2 node-error estimate (unpolished).
+  state.counters["v0_err"] = p.v0_is_answer ? (r.v0 - p.v0_true).lpNorm<Eigen::Infinity>()
+                                             : std::numeric_limits<double>::quiet_NaN();
+  state.counters["length"] = r.length;
+  state.counters["residual"] = polish ? r.endpoint_residual : r.discretization_error;
+  state.counters["ipopt_ms"] = 1e3 * ipopt / n;
+  state.counters["metric_ms"] = 1e3 * metric / n;
+  state.counters["polish_ms"] = 1e3 * polish_s / n;
+}
+
+void BM_Kinetic2R(benchmark::State& state) { Run(state, Kinetic2R(), true); }
+void BM_Kinetic2RUnpolished(benchmark::State& state) { Run(state, Kinetic2R(), false); }
+void BM_Combined3R(benchmark::State& state) { Run(state, Combined3R(), true); }
+
+BENCHMARK(BM_Kinetic2R)->RangeMultiplier(2)->Range(16, 512)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kinetic2RUnpolished)
+    ->RangeMultiplier(2)
+    ->Range(16, 512)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Combined3R)->Arg(64)->Unit(benchmark::kMicrosecond);
+
+// One case for tests/compare_scipy.py: the median wall time of `reps` solves (after one warm-up)
+// and the answer, as JSON.
+int Compare(int argc, char** argv) {
+  if (argc < 6) {
+    std::fprintf(stderr, "usage: %s --compare q0a q0b q1a q1b [reps] [nodes]\n", argv[0]);
+    return 2;
+  }
+  const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
+  VectorXd q0(2), q1(2);
+  q0 << std::atof(argv[2]), std::atof(argv[3]);
+  q1 << std::atof(argv[4]), std::atof(argv[5]);
+  const int reps = argc > 6 ? std::atoi(argv[6]) : 50;
+  TwoPointOptions options;
+  options.nodes = argc > 7 ? std::atoi(argv[7]) : 64;
+  std::vector<double> times;
+  StatusOr<TwoPointResult> r = SolveTwoPoint(*metric, q0, q1, options);
+  for (int i = 0; i < std::max(1, reps); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r = SolveTwoPoint(*metric, q0, q1, options);
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  if (!r.ok()) {
+    std::printf("{\"error\": \"%s\"}\n", r.status().ToString().c_str());
+    return 1;
+  }
+  std::sort(times.begin(), times.end());
+  std::printf(
+      "{\"seconds\": %.9g, \"min_seconds\": %.9g, \"v0\": [%.17g, %.17g], \"length\": %.17g, "
+      "\"residual\": %.3g, \"polished\": %s, \"outcome\": \"%s\"}\n",
+      times[times.size() / 2], times.front(), r->v0[0], r->v0[1], r->length, r->endpoint_residual,
+      r->polish_succeeded ? "true" : "false", TwoPointOutcomeName(r->outcome));
+  return 0;
+}
+
+}  // namespace
+}  // namespace geodesic
+
+int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "--compare") == 0) return geodesic::Compare(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
