@@ -107,6 +107,13 @@ void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, dou
     for (double v : s.x) xr.Add(v);
     for (double v : s.y) yr.Add(v);
   }
+  if (panel.min_relative_y_span > 0.0 && !yr.empty()) {
+    const double need = panel.min_relative_y_span * std::max(std::abs(yr.lo), std::abs(yr.hi));
+    if (yr.span() < need) {
+      const double mid = 0.5 * (yr.lo + yr.hi);
+      yr = {mid - 0.5 * need, mid + 0.5 * need};
+    }
+  }
   xr = Padded(xr);
   yr = Padded(yr);
   if (panel.equal_aspect) {
@@ -166,24 +173,49 @@ void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, dou
     }
     svg << "\"/>\n";
   }
-  if (panel.mark_endpoints && !panel.series.empty() && !panel.series[0].x.empty()) {
-    const PlotSeries& s = panel.series[0];
-    const double sx = X(s.x.front()), sy = Y(s.y.front());
-    const double ex = X(s.x.back()), ey = Y(s.y.back());
-    svg << "<circle cx=\"" << Px(sx) << "\" cy=\"" << Px(sy) << "\" r=\"5\" fill=\"#2ca02c\"/>\n";
-    svg << "<text x=\"" << Px(sx + 8) << "\" y=\"" << Px(sy - 8)
-        << "\" font-size=\"12\">start</text>\n";
-    svg << "<circle cx=\"" << Px(ex) << "\" cy=\"" << Px(ey) << "\" r=\"5\" fill=\"#d62728\"/>\n";
-    svg << "<text x=\"" << Px(ex + 8) << "\" y=\"" << Px(ey - 8)
-        << "\" font-size=\"12\">end</text>\n";
-  }
   svg << "</g>\n";
+  if (panel.mark_endpoints && !panel.series.empty() && !panel.series[0].x.empty()) {
+    // Labels go towards the panel centre so that they stay inside the plot area.
+    const PlotSeries& s = panel.series[0];
+    auto mark = [&](double x, double y, const char* color, const char* text) {
+      const bool right = x > px0 + pw / 2, low = y > py0 + ph / 2;
+      svg << "<circle cx=\"" << Px(x) << "\" cy=\"" << Px(y) << "\" r=\"5\" fill=\"" << color
+          << "\"/>\n<text x=\"" << Px(right ? x - 8 : x + 8) << "\" y=\""
+          << Px(low ? y - 8 : y + 16) << "\" text-anchor=\"" << (right ? "end" : "start")
+          << "\" font-size=\"12\">" << text << "</text>\n";
+    };
+    mark(X(s.x.front()), Y(s.y.front()), "#2ca02c", "start");
+    mark(X(s.x.back()), Y(s.y.back()), "#d62728", "end");
+  }
 
-  // Legend in the top-right corner of the plot area.
+  // Legend in the corner of the plot area that hides the fewest data points.
   size_t longest = 0;
   for (const PlotSeries& s : panel.series) longest = std::max(longest, s.label.size());
   const double lw = 44 + 7.0 * static_cast<double>(longest), lh = 8 + 18.0 * panel.series.size();
-  const double lx = px0 + pw - lw - 8, ly = py0 + 8;
+  const double corners[4][2] = {{px0 + pw - lw - 8, py0 + 8},
+                                {px0 + 8, py0 + 8},
+                                {px0 + pw - lw - 8, py0 + ph - lh - 8},
+                                {px0 + 8, py0 + ph - lh - 8}};
+  int best = 0;
+  long best_hidden = -1;
+  for (int c = 0; c < 4; ++c) {
+    long hidden = 0;
+    for (const PlotSeries& s : panel.series) {
+      const size_t m = std::min(s.x.size(), s.y.size());
+      for (size_t i = 0; i < m; ++i) {
+        const double x = X(s.x[i]), y = Y(s.y[i]);
+        if (x >= corners[c][0] - 12 && x <= corners[c][0] + lw + 12 && y >= corners[c][1] - 12 &&
+            y <= corners[c][1] + lh + 12) {
+          ++hidden;
+        }
+      }
+    }
+    if (best_hidden < 0 || hidden < best_hidden) {
+      best = c;
+      best_hidden = hidden;
+    }
+  }
+  const double lx = corners[best][0], ly = corners[best][1];
   svg << "<g class=\"legend\"><rect x=\"" << Px(lx) << "\" y=\"" << Px(ly) << "\" width=\""
       << Px(lw) << "\" height=\"" << Px(lh)
       << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
@@ -225,13 +257,25 @@ std::string RenderSvg(const std::string& title, const std::vector<PlotPanel>& pa
   return svg.str();
 }
 
+namespace {
+
+PlotPanel MakePanel(std::string title, std::string x_label, std::string y_label) {
+  PlotPanel panel;
+  panel.title = std::move(title);
+  panel.x_label = std::move(x_label);
+  panel.y_label = std::move(y_label);
+  return panel;
+}
+
+}  // namespace
+
 std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
   const int n = trajectory.dof;
   std::vector<double> t;
   for (const TrajectoryPoint& p : trajectory.points) t.push_back(p.t);
 
-  PlotPanel angles{"Joint angles", "t [s]", "joint angle q [rad]", {}, false, false};
-  PlotPanel rates{"Joint rates", "t [s]", "joint rate q\u0307 [rad/s]", {}, false, false};
+  PlotPanel angles = MakePanel("Joint angles", "t [s]", "joint angle q [rad]");
+  PlotPanel rates = MakePanel("Joint rates", "t [s]", "joint rate q\u0307 [rad/s]");
   for (int i = 0; i < n; ++i) {
     PlotSeries q{"q" + std::to_string(i) + " (joint " + std::to_string(i + 1) + ")",
                  "q" + std::to_string(i),
@@ -255,7 +299,9 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
   std::vector<PlotPanel> panels = {std::move(angles), std::move(rates)};
 
   if (trajectory.has_end_effector()) {
-    PlotPanel path{"End-effector path", "x [m]", "y [m]", {}, true, true};
+    PlotPanel path = MakePanel("End-effector path", "x [m]", "y [m]");
+    path.equal_aspect = true;
+    path.mark_endpoints = true;
     PlotSeries geo{"geodesic", "ee", {}, {}, kPalette[0], false};
     for (const TrajectoryPoint& p : trajectory.points) {
       geo.x.push_back(p.ee[0]);
@@ -273,12 +319,9 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
     panels.push_back(std::move(path));
   }
 
-  PlotPanel speed{"Metric speed (constant along a geodesic)",
-                  "t [s]",
-                  "\u221a(q\u0307\u1d40 g(q) q\u0307)",
-                  {},
-                  false,
-                  false};
+  PlotPanel speed = MakePanel("Metric speed (constant along a geodesic)", "t [s]",
+                              "\u221a(q\u0307\u1d40 g(q) q\u0307)");
+  speed.min_relative_y_span = 0.02;
   PlotSeries s{"metric speed", "speed", t, {}, kPalette[4], false};
   for (const TrajectoryPoint& p : trajectory.points) s.y.push_back(p.speed);
   speed.series.push_back(std::move(s));

@@ -28,6 +28,9 @@ struct PlotPanel {
   /// Same scale on both axes (for paths in the plane, so a straight line looks straight and
   /// circles look round).
   bool equal_aspect = false;
+  /// The y range spans at least this fraction of the largest |y| (0: fit the data). A constant
+  /// quantity then shows as a flat line instead of its rounding noise blown up to full height.
+  double min_relative_y_span = 0.0;
   /// Circles at the first point of the first series ("start") and its last point ("end").
   bool mark_endpoints = false;
 };
