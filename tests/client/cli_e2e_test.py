@@ -1,0 +1,378 @@
+#!/usr/bin/python3
+"""End-to-end tests of the `geodesic` CLI against real geodesic_server processes on loopback.
+
+Usage: cli_e2e_test.py GEODESIC_CLI GEODESIC_SERVER [unittest args, e.g. Formats]
+Each test class starts its own server(s) on a free port (--listen 127.0.0.1:0, port read from the
+server's "listening" log line) and stops them with SIGTERM.
+"""
+import csv
+import io
+import json
+import math
+import os
+import pty
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+import xml.etree.ElementTree as ET
+
+CLI = SERVER = None
+HERE = os.path.dirname(os.path.abspath(__file__))
+EXIT_USAGE, EXIT_SERVER, EXIT_UNREACHABLE, EXIT_NOT_CONVERGED = 2, 3, 4, 5
+
+
+class Server:
+    def __init__(self):
+        # The log goes to a file, not a pipe: a pipe nobody drains would block a chatty server.
+        self.log_file = tempfile.NamedTemporaryFile(prefix="geodesic_server_", suffix=".log")
+        self.proc = subprocess.Popen([SERVER, "--listen", "127.0.0.1:0", "--log-level", "info"],
+                                     stdout=self.log_file, stderr=subprocess.STDOUT)
+        deadline = time.time() + 30
+        self.port = None
+        while time.time() < deadline and self.proc.poll() is None:
+            m = re.search(r"listening.*port=(\d+)", self.log())
+            if m:
+                self.port = int(m.group(1))
+                break
+            time.sleep(0.02)
+        if self.port is None:
+            self.stop()
+            raise RuntimeError("server did not start: " + self.log())
+        self.address = "127.0.0.1:%d" % self.port
+
+    def log(self):
+        with open(self.log_file.name) as f:
+            return f.read()
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self.log_file.close()
+
+
+def run(*args, timeout=120):
+    return subprocess.run([CLI] + list(args), capture_output=True, text=True, timeout=timeout)
+
+
+class WithServer(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.server = Server()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.stop()
+
+    def cli(self, *args, expect=0):
+        r = run(*(list(args) + ["--server", self.server.address]))
+        self.assertEqual(r.returncode, expect, "args %s\nstdout:\n%s\nstderr:\n%s" %
+                         (args, r.stdout[-3000:], r.stderr[-3000:]))
+        return r
+
+
+COMMANDS = {
+    "shoot": ["shoot", "--example", "a"],
+    "solve": ["solve", "--example", "a", "--nodes", "16"],
+    "metric": ["metric", "--example", "c"],
+    "robots": ["robots"],
+    "health": ["health"],
+}
+
+
+class Formats(WithServer):
+    def test_every_subcommand_in_every_format(self):
+        for name, args in COMMANDS.items():
+            for fmt in ("table", "csv", "json"):
+                with self.subTest(command=name, format=fmt):
+                    out = self.cli(*(args + ["--format", fmt])).stdout
+                    self.assertTrue(out.strip())
+                    if fmt == "csv":
+                        rows = list(csv.reader(io.StringIO(out)))
+                        self.assertGreaterEqual(len(rows), 2)
+                        self.assertTrue(all(len(r) == len(rows[0]) for r in rows), name)
+                    elif fmt == "json":
+                        for line in out.splitlines():
+                            self.assertIsInstance(json.loads(line), dict)
+                    else:
+                        self.assertNotIn("{", out.splitlines()[0])
+
+    def test_table_summary_has_outcome_and_baseline_comparison(self):
+        out = self.cli("solve", "--example", "a").stdout
+        self.assertRegex(out, r"outcome:\s+CONVERGED")
+        m = re.search(r"baseline length:\s+([0-9.]+) \(joint interpolation; geodesic saves "
+                      r"([0-9.]+) %\)", out)
+        self.assertIsNotNone(m, out)
+        length = float(re.search(r"\nlength:\s+([0-9.]+)", out).group(1))
+        # Case (a) is a straight end-effector segment from (0, 1) to (-1.5, 1 - √3/2): length √3.
+        self.assertAlmostEqual(length, math.sqrt(3.0), places=9)
+        self.assertGreater(float(m.group(1)), length)
+        self.assertAlmostEqual(float(m.group(2)), 100 * (1 - length / float(m.group(1))), places=1)
+
+
+def read_csv(text):
+    rows = list(csv.reader(io.StringIO(text)))
+    return rows[0], [[float(v) for v in r] for r in rows[1:]]
+
+
+class CaseACsv(WithServer):
+    def check_straight_constant_speed(self, header, rows):
+        self.assertEqual(header, ["t", "q0", "q1", "qd0", "qd1", "x", "y", "z", "speed"])
+        t0, x0, y0 = rows[0][0], rows[0][5], rows[0][6]
+        t1, x1, y1 = rows[-1][0], rows[-1][5], rows[-1][6]
+        for t, q0, q1, _, _, x, y, z, speed in rows:
+            # Independent forward kinematics of the unit 2R arm.
+            self.assertAlmostEqual(x, math.cos(q0) + math.cos(q0 + q1), delta=1e-12)
+            self.assertAlmostEqual(y, math.sin(q0) + math.sin(q0 + q1), delta=1e-12)
+            self.assertEqual(z, 0.0)
+            # On the straight segment, at constant speed: p(t) = p0 + (t - t0)/(t1 - t0) (p1 - p0).
+            s = (t - t0) / (t1 - t0)
+            self.assertAlmostEqual(x, x0 + s * (x1 - x0), delta=1e-9)
+            self.assertAlmostEqual(y, y0 + s * (y1 - y0), delta=1e-9)
+            self.assertAlmostEqual(speed, math.sqrt(3.0), delta=1e-9)
+
+    def test_shoot_case_a_end_effector_straight_to_1e9(self):
+        header, rows = read_csv(self.cli("shoot", "--example", "a", "--samples", "201",
+                                         "--format", "csv").stdout)
+        self.assertEqual(len(rows), 201)
+        self.assertEqual(rows[0][1:5], [math.pi / 6, 2 * math.pi / 3, 1.0, 1.0])
+        # The paper's line: from (0, 1) with velocity J q̇0 = (-3/2, -√3/2).
+        self.assertAlmostEqual(rows[-1][5], -1.5, delta=1e-9)
+        self.assertAlmostEqual(rows[-1][6], 1 - math.sqrt(3) / 2, delta=1e-9)
+        self.check_straight_constant_speed(header, rows)
+
+    def test_solve_case_a_end_effector_straight_to_1e9(self):
+        header, rows = read_csv(self.cli("solve", "--example", "a", "--format", "csv").stdout)
+        self.check_straight_constant_speed(header, rows)
+
+
+class Json(WithServer):
+    def ndjson(self, *args):
+        return [json.loads(l) for l in self.cli(*(list(args) + ["--format", "json"])).stdout.splitlines()]
+
+    def test_shoot_stream_parses_back(self):
+        msgs = self.ndjson("shoot", "--example", "b", "--samples", "300", "--batch-size", "64")
+        self.assertIn("summary", msgs[-1])
+        self.assertTrue(all("samples" in m for m in msgs[:-1]))
+        summary = msgs[-1]["summary"]
+        self.assertEqual(summary["outcome"], "SHOOT_OUTCOME_COMPLETED")
+        samples = [s for m in msgs[:-1] for s in m["samples"]["samples"]]
+        self.assertEqual(len(samples), 300)
+        self.assertEqual(summary["sampleCount"], 300)
+        self.assertEqual([m["samples"]["firstIndex"] for m in msgs[:-1]], [0, 64, 128, 192, 256])
+        # Kinetic energy is conserved along the geodesic: q̇ᵀMq̇ = 4 at the paper's start.
+        for s in samples:
+            self.assertAlmostEqual(s["speedSq"], 4.0, delta=1e-8)
+
+    def test_solve_recovers_paper_rates(self):
+        msgs = self.ndjson("solve", "--example", "b")
+        summary = msgs[-1]["summary"]
+        self.assertEqual(summary["outcome"], "TWO_POINT_OUTCOME_CONVERGED")
+        for v in summary["v0"]:
+            self.assertAlmostEqual(v, 1.0, delta=1e-7)
+        self.assertGreater(summary["baseline"]["length"], summary["length"])
+        self.assertEqual(len(summary["baseline"]["eePath"]), len(summary["baseline"]["path"]))
+
+    def test_metric_matches_paper_eq_11(self):
+        (msg,) = self.ndjson("metric", "--example", "b")
+        q1 = 2 * math.pi / 3
+        c2 = math.cos(q1)
+        expected = [3 + 2 * c2, 1 + c2, 1 + c2, 1]  # paper eq. 11 with unit lengths and masses
+        self.assertEqual((msg["g"]["rows"], msg["g"]["cols"]), (2, 2))
+        for a, b in zip(msg["g"]["data"], expected):
+            self.assertAlmostEqual(a, b, delta=1e-12)
+        self.assertTrue(msg["positiveDefinite"])
+
+    def test_robots_and_health(self):
+        (robots,) = self.ndjson("robots")
+        names = {r["name"]: r["dof"] for r in robots["robots"]}
+        self.assertEqual(names.get("planar2r"), 2)
+        self.assertEqual(names.get("planar3r"), 3)
+        (health,) = self.ndjson("health")
+        self.assertEqual(health["status"], "SERVING")
+
+
+def curves(path):
+    root = ET.parse(path).getroot()  # raises on invalid XML
+    ns = "{http://www.w3.org/2000/svg}"
+    return root, [e for e in root.iter(ns + "polyline") if e.get("class") == "curve"]
+
+
+class Svg(WithServer):
+    def test_shoot_2r_figure(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "a.svg")
+            self.cli("shoot", "--example", "a", "--plot", path)
+            root, cs = curves(path)
+            ids = [c.get("data-series") for c in cs]
+            # 2 angles, 2 rates, end-effector path, baseline path (Fig. 3b), metric speed.
+            self.assertEqual(ids, ["q0", "q1", "qd0", "qd1", "ee", "baseline-ee", "speed"])
+            texts = [t.text for t in root.iter("{http://www.w3.org/2000/svg}text")]
+            for label in ("t [s]", "x [m]", "y [m]", "joint angle q [rad]", "geodesic",
+                          "joint interpolation (baseline)"):
+                self.assertIn(label, texts)
+            for c in cs:
+                self.assertGreaterEqual(len(c.get("points").split()), 100)
+
+    def test_solve_3r_figure(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "c.svg")
+            out = self.cli("solve", "--example", "c", "--plot", path).stdout
+            self.assertIn("(9 curves)", out)
+            _, cs = curves(path)
+            self.assertEqual(len(cs), 9)
+
+    def test_unwritable_plot_path(self):
+        r = self.cli("shoot", "--example", "a", "--plot", "/nonexistent-dir/x.svg", expect=6)
+        self.assertIn("cannot write /nonexistent-dir/x.svg", r.stderr)
+
+
+class ExitCodes(WithServer):
+    def test_bad_flag_is_usage_error(self):
+        r = self.cli("shoot", "--no-such-flag", expect=EXIT_USAGE)
+        self.assertIn("--no-such-flag", r.stderr)
+        r = self.cli("shoot", "--q0", "0.1,abc", "--qd0", "1,1", expect=EXIT_USAGE)
+        self.assertIn("--q0: entry 1 ('abc') is not a finite number", r.stderr)
+        self.cli("solve", "--format", "xml", expect=EXIT_USAGE)
+
+    def test_server_validation_error_prints_code_and_field(self):
+        r = self.cli("shoot", "--robot", "planar2r", "--metric", "kinetic", "--q0", "0,0,0",
+                     "--qd0", "1,1", expect=EXIT_SERVER)
+        self.assertIn("INVALID_ARGUMENT", r.stderr)
+        self.assertRegex(r.stderr, r"field q0\S*: .*expected 2")
+        r = self.cli("metric", "--robot", "planar3r", "--metric", "arc-length", "--q", "0,0,0",
+                     "--format", "json", expect=0)  # evaluating a singular metric is not an error
+        r = self.cli("shoot", "--robot", "planar3r", "--metric", "arc-length", "--q0", "0,0,0",
+                     "--qd0", "1,1,1", expect=EXIT_SERVER)
+        self.assertIn("FAILED_PRECONDITION", r.stderr)
+
+    def test_unconverged_solve(self):
+        r = self.cli("solve", "--example", "c", "--max-iterations", "1", "--no-polish",
+                     expect=EXIT_NOT_CONVERGED)
+        self.assertRegex(r.stdout, r"outcome:\s+ITERATION_LIMIT")
+
+    def test_no_server_is_reported_within_the_deadline(self):
+        with _free_port() as port:
+            start = time.time()
+            r = run("health", "--server", "127.0.0.1:%d" % port, "--deadline", "1.5")
+            elapsed = time.time() - start
+        self.assertEqual(r.returncode, EXIT_UNREACHABLE, r.stderr)
+        self.assertIn("unreachable", r.stderr)
+        self.assertLess(elapsed, 1.5 + 1.0)
+        r = run("solve", "--example", "a", "--server", "127.0.0.1:%d" % port, "--deadline", "1")
+        self.assertEqual(r.returncode, EXIT_UNREACHABLE, r.stderr)
+
+
+class _free_port:
+    """A loopback port that nothing listens on (bound, then released)."""
+    def __enter__(self):
+        import socket
+        s = socket.socket()
+        s.bind(("127.0.0.1", 0))
+        self.port = s.getsockname()[1]
+        s.close()
+        return self.port
+
+    def __exit__(self, *exc):
+        return False
+
+
+class PaperExamples(WithServer):
+    def test_presets_match_independent_scipy_endpoints(self):
+        sys.path.insert(0, HERE)
+        import paper_ivp_endpoints
+        for name, (T, q1) in paper_ivp_endpoints.endpoints().items():
+            with self.subTest(example=name):
+                req = json.loads(run("solve", "--example", name, "--print-request").stdout)
+                self.assertEqual(req["timeScaling"]["duration"], T)
+                for a, b in zip(req["q1"], q1):
+                    self.assertAlmostEqual(a, b, delta=1e-12)
+                # The server's own shooting lands on the same point.
+                _, rows = read_csv(self.cli("shoot", "--example", name, "--t-final", repr(T),
+                                            "--format", "csv").stdout)
+                n = len(q1)
+                for a, b in zip(rows[-1][1:1 + n], q1):
+                    self.assertAlmostEqual(a, b, delta=1e-8)
+                # And the two-point solve recovers the paper's initial rates: v0 = T q̇0.
+                msgs = [json.loads(l) for l in self.cli("solve", "--example", name, "--format",
+                                                        "json").stdout.splitlines()]
+                summary = msgs[-1]["summary"]
+                self.assertEqual(summary["outcome"], "TWO_POINT_OUTCOME_CONVERGED")
+                for v in summary["v0"]:
+                    self.assertAlmostEqual(v, T * 1.0, delta=1e-7)
+
+    def test_degrees_equal_radians(self):
+        a = json.loads(run("shoot", "--q0", "30,120", "--qd0", "57.29577951308232,57.29577951308232",
+                           "--degrees", "--print-request").stdout)
+        b = json.loads(run("shoot", "--q0", "pi/6,2pi/3", "--qd0", "1,1", "--print-request").stdout)
+        for x, y in zip(a["q0"] + a["qd0"], b["q0"] + b["qd0"]):
+            self.assertAlmostEqual(x, y, delta=1e-15)
+
+
+class Progress(WithServer):
+    def test_progress_line_only_on_a_terminal(self):
+        args = [CLI, "solve", "--example", "c", "--server", self.server.address]
+        r = subprocess.run(args, capture_output=True, text=True, timeout=120)
+        self.assertEqual(r.returncode, 0)
+        self.assertNotIn("solving: iteration", r.stderr)
+        master, slave = pty.openpty()
+        p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=slave)
+        os.close(slave)
+        chunks = []
+        while True:
+            try:
+                data = os.read(master, 4096)
+            except OSError:
+                break
+            if not data:
+                break
+            chunks.append(data)
+        p.wait(timeout=120)
+        os.close(master)
+        self.assertEqual(p.returncode, 0)
+        self.assertIn(b"solving: iteration", b"".join(chunks))
+
+
+class LoadBalancing(unittest.TestCase):
+    def test_requests_spread_round_robin_over_a_list_of_servers(self):
+        servers = [Server() for _ in range(3)]
+        try:
+            target = ",".join(s.address for s in servers)
+            r = run("robots", "--server", target, "--repeat", "9")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            # round_robin cycles over the connected servers; the first requests may go out before
+            # every connection is up, so the split is 3/3/3 only once all are READY.
+            counts = {s.address: len(re.findall(r"peer ipv4:%s exit 0" % re.escape(s.address),
+                                                r.stdout)) for s in servers}
+            self.assertEqual(sum(counts.values()), 9, r.stdout)
+            self.assertTrue(all(c >= 2 for c in counts.values()), counts)
+            self.assertIn("requests per server (3 servers)", r.stdout)
+            # One server gone: the others take every request.
+            servers[1].stop()
+            r = run("metric", "--example", "a", "--server", target, "--repeat", "6")
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            self.assertRegex(r.stdout, r"requests per server \(2 servers\)")
+            # A dns:/// target with one address works too.
+            r = run("health", "--server", "dns:///%s" % servers[0].address)
+            self.assertEqual(r.returncode, 0, r.stderr)
+        finally:
+            for s in servers:
+                s.stop()
+
+    def test_malformed_target_is_usage_error(self):
+        r = run("health", "--server", "127.0.0.1:1,nonsense")
+        self.assertEqual(r.returncode, EXIT_USAGE)
+        self.assertIn("entry 1 ('nonsense') is not host:port", r.stderr)
+
+
+if __name__ == "__main__":
+    CLI, SERVER = sys.argv[1], sys.argv[2]
+    unittest.main(argv=[sys.argv[0]] + sys.argv[3:], verbosity=2)
