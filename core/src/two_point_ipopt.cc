@@ -330,6 +330,8 @@ void SetOptions(Ipopt::OptionsList& o, const EnergyProblem& problem,
   // faulting in those pages cost more than the factorization of these small banded systems.
   // Ipopt retries with more memory if MUMPS reports too little.
   o.SetIntegerValue("mumps_mem_percent", 10);
+  // The energy is well scaled by construction (gradient O(|g| L), Hessian O(N |g|)).
+  o.SetStringValue("nlp_scaling_method", "none");
   o.SetStringValue("derivative_test", settings.derivative_test ? "second-order" : "none");
   if (settings.derivative_test) {
     o.SetStringValue("derivative_test_print_all", "no");

@@ -180,8 +180,8 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
                               const Eigen::VectorXd& q1, const Eigen::VectorXd& v0_guess,
                               double tolerance, int segments, const StopSignal* stop) {
   constexpr int kMaxIterations = 12;
-  constexpr double kLooseRtol = 1e-8;   // global endpoint error ~5e-10 on the paper arms
-  constexpr double kTightRtol = 1e-12;  // global endpoint error ~1e-13
+  constexpr double kLooseRtol = 1e-7;
+  constexpr double kTightRtol = 1e-11;
   // Below this loose residual, its integration error matters: measure it tightly.
   constexpr double kVerifyBelow = 1e-6;
   PolishResult out;
