@@ -100,17 +100,21 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
   Trajectory trajectory;
   v1::TwoPointSummary summary;
   bool have_summary = false, progress_shown = false;
+  const bool tty = isatty(STDERR_FILENO) != 0;
   const bool json = f.connection.format == OutputFormat::kJson && !quiet;
   v1::SolveTwoPointResponse response;
   while (reader->Read(&response)) {
     if (json) std::cout << ToJsonLine(response) << '\n';
     if (response.has_progress() && !quiet) {
       const v1::Progress& p = response.progress();
+      // On a terminal one line is rewritten in place; otherwise (--progress on into a file) each
+      // iteration gets its own line, without control characters.
       std::fprintf(stderr,
-                   "\r\033[Ksolving: iteration %d  energy %.10g  inf_pr %.2e  inf_du %.2e  %.2f s",
-                   p.iteration(), p.objective(), p.inf_pr(), p.inf_du(), p.elapsed_seconds());
+                   "%ssolving: iteration %d  energy %.10g  inf_pr %.2e  inf_du %.2e  %.2f s%s",
+                   tty ? "\r\033[K" : "", p.iteration(), p.objective(), p.inf_pr(), p.inf_du(),
+                   p.elapsed_seconds(), tty ? "" : "\n");
       std::fflush(stderr);
-      progress_shown = true;
+      progress_shown = tty;
     } else if (progress_shown) {
       std::fputs("\r\033[K", stderr);
       progress_shown = false;
