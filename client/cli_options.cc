@@ -24,8 +24,8 @@ void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, bool with_f
                   "dns:///name:port (every address the name resolves to, round-robin)")
       ->capture_default_str();
   app->add_option("--deadline", options->deadline_s,
-                  "Deadline of the whole call, seconds, > 0 (connecting included: an unreachable "
-                  "server is reported when it passes)")
+                  "Deadline of each call, seconds, > 0. Connecting gets the same budget: an "
+                  "unreachable server is reported when it passes (exit code 4)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   if (with_format) {
