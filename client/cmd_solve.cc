@@ -42,9 +42,13 @@ const char* OutcomeName(v1::TwoPointOutcome o) {
   return v1::TwoPointOutcome_Name(o).c_str() + 18;  // strip "TWO_POINT_OUTCOME_"
 }
 
+// "geodesic saves 10.86 %" or, when vias or limits make the path worse than the unconstrained
+// baseline, "path is 7.2 % above it".
 std::string Saved(double geodesic, double baseline) {
   if (!(baseline > 0.0)) return "n/a";
-  return FormatNumber(100.0 * (baseline - geodesic) / baseline, 4) + " %";
+  const double saved = 100.0 * (baseline - geodesic) / baseline;
+  return saved >= 0.0 ? "geodesic saves " + FormatNumber(saved, 4) + " %"
+                      : "path is " + FormatNumber(-saved, 4) + " % above it (vias or limits)";
 }
 
 SummaryLines Summary(const v1::TwoPointSummary& s, const std::string& query,
@@ -54,17 +58,17 @@ SummaryLines Summary(const v1::TwoPointSummary& s, const std::string& query,
   lines.push_back({"length", FormatNumber(s.length(), 12)});
   lines.push_back({"energy", FormatNumber(s.energy(), 12) + " (½ ∫ q'ᵀ g q' ds, s in [0, 1])"});
   lines.push_back({"baseline length", FormatNumber(s.baseline().length(), 12) +
-                                          " (joint interpolation; geodesic saves " +
+                                          " (joint interpolation; " +
                                           Saved(s.length(), s.baseline().length()) + ")"});
-  lines.push_back({"baseline energy", FormatNumber(s.baseline().energy(), 12) +
-                                          " (geodesic saves " +
+  lines.push_back({"baseline energy", FormatNumber(s.baseline().energy(), 12) + " (" +
                                           Saved(s.energy(), s.baseline().energy()) + ")"});
   lines.push_back(
       {"iterations", std::to_string(s.iterations()) + " Ipopt (" + s.ipopt_status() + ")" +
                          (s.polished() ? ", polish " + std::to_string(s.polish_iterations()) +
                                              (s.polish_succeeded() ? " (succeeded)" : " (failed)")
                                        : ", no polish")});
-  lines.push_back({"endpoint residual", FormatNumber(s.endpoint_residual(), 3)});
+  lines.push_back({"endpoint residual",
+                   s.polished() ? FormatNumber(s.endpoint_residual(), 3) : "n/a (not polished)"});
   if (!s.polished()) {
     lines.push_back({"discretization error", FormatNumber(s.discretization_error(), 3)});
   }
