@@ -4,8 +4,9 @@
 Each case is paper case (b)'s start q0 = (pi/6, 2pi/3) with a chosen v0, shot to s = 1 by scipy's
 own DOP853 (rtol 1e-13), so the BVP's answer v0 is known independently of both solvers. scipy
 solve_bvp runs at tol 1e-8 and 1e-10; ours runs polished to 1e-10 (N = 64) through
-`bench_two_point --compare`. Both are timed as the median of repeated solves in one run; the
-ratio uses the scipy run at tol 1e-8, which is less accurate than ours (so the ratio favours scipy).
+`bench_two_point --compare`. Both are timed in process CPU time (less distorted than wall time on
+a shared machine) as the median of repeated solves in one run; the ratio uses the scipy run at
+tol 1e-8, which is less accurate than ours (so the ratio favours scipy).
 
 Usage: /usr/bin/python3 tests/compare_scipy.py [path/to/bench_two_point]
 """
@@ -63,9 +64,9 @@ def scipy_solve(q1, tol):
     y[2:4] = (q1 - Q0)[:, None]
     times = []
     for _ in range(REPS):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         sol = solve_bvp(rhs, bc, x, y, tol=tol, max_nodes=100000)
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     return statistics.median(times), sol.y[2:4, 0], sol.status
 
 
@@ -78,6 +79,7 @@ def ours(binary, q1):
 
 def main():
     binary = sys.argv[1] if len(sys.argv) > 1 else "build/tests/bench/bench_two_point"
+    print("CPU milliseconds per solve (median); err = max |v0 - v0_true|")
     print(f"{'v0':>14} | {'ours ms':>8} {'ours err':>9} | {'scipy 1e-8 ms':>13} {'err':>9} |"
           f" {'scipy 1e-10 ms':>14} {'err':>9} | {'ratio':>6}")
     ratios = []

@@ -18,7 +18,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // Ipopt tolerance before a polish (see SolveCandidate).
-constexpr double kPrePolishTolerance = 1e-6;
+constexpr double kPrePolishTolerance = 1e-4;
 
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();

@@ -5,11 +5,11 @@
 // 2R kinetic case and prints one JSON line (tests/compare_scipy.py uses it).
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -72,7 +72,7 @@ void Run(benchmark::State& state, const Problem& p, bool polish) {
     ipopt += r.timings.ipopt_s;
     metric += r.timings.metric_s;
     polish_s += r.timings.polish_s;
-    benchmark::DoNotOptimize(r.length);
+    benchmark::DoNotOptimize(r.nodes.data());
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["ipopt_iters"] = r.iterations;
@@ -81,7 +81,7 @@ void Run(benchmark::State& state, const Problem& p, bool polish) {
   // Accuracy: error of v0 against the known answer, and the endpoint residual (polished) or
   // the N vs N/2 node-error estimate (unpolished).
   state.counters["v0_err"] = p.v0_is_answer ? (r.v0 - p.v0_true).lpNorm<Eigen::Infinity>()
-                                             : std::numeric_limits<double>::quiet_NaN();
+                                            : std::numeric_limits<double>::quiet_NaN();
   state.counters["length"] = r.length;
   state.counters["residual"] = polish ? r.endpoint_residual : r.discretization_error;
   state.counters["ipopt_ms"] = 1e3 * ipopt / n;
@@ -100,8 +100,14 @@ BENCHMARK(BM_Kinetic2RUnpolished)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Combined3R)->Arg(64)->Unit(benchmark::kMicrosecond);
 
-// One case for tests/compare_scipy.py: the median wall time of `reps` solves (after one warm-up)
-// and the answer, as JSON.
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// One case for tests/compare_scipy.py: the median process CPU time of `reps` solves (after one
+// warm-up; CPU time, so that a loaded machine distorts less) and the answer, as JSON.
 int Compare(int argc, char** argv) {
   if (argc < 6) {
     std::fprintf(stderr, "usage: %s --compare q0a q0b q1a q1b [reps] [nodes]\n", argv[0]);
@@ -117,9 +123,9 @@ int Compare(int argc, char** argv) {
   std::vector<double> times;
   StatusOr<TwoPointResult> r = SolveTwoPoint(*metric, q0, q1, options);
   for (int i = 0; i < std::max(1, reps); ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = ProcessCpuSeconds();
     r = SolveTwoPoint(*metric, q0, q1, options);
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    times.push_back(ProcessCpuSeconds() - t0);
   }
   if (!r.ok()) {
     std::printf("{\"error\": \"%s\"}\n", r.status().ToString().c_str());
