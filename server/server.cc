@@ -6,6 +6,7 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/resource_quota.h>
+#include <spdlog/spdlog.h>
 
 #include "geodesic/robot.h"
 #include "geodesic/trajectory.h"
@@ -57,6 +58,9 @@ StatusOr<std::unique_ptr<GeodesicServer>> GeodesicServer::Start(const ServerOpti
   // Process-wide switches; must precede the first ServerBuilder.
   static std::once_flag once;
   std::call_once(once, [] {
+    // spdlog's registry is a lazily built static inside libspdlog; build it here, before any
+    // handler thread exists, rather than racing to it from the first two requests.
+    spdlog::default_logger();
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   });

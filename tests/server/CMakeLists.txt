@@ -1,5 +1,10 @@
 # Server tests: one gtest executable per test_*.cc (in-process server on a loopback port), and a
 # Python client (Debian's python3-grpcio) against a real geodesic_server process.
+# Under TSan, ignore interceptor reports from inside Debian's uninstrumented gRPC/Abseil.
+set(GEODESIC_SERVER_TEST_ENV "")
+if(GEODESIC_SANITIZE STREQUAL "thread")
+  set(GEODESIC_SERVER_TEST_ENV "TSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp")
+endif()
 file(GLOB GEODESIC_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
 foreach(src ${GEODESIC_SERVER_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -8,7 +13,7 @@ foreach(src ${GEODESIC_SERVER_TESTS})
   target_link_libraries(server_${name} PRIVATE geodesic_server_lib geodesic_warnings GTest::gtest
                         GTest::gtest_main)
   gtest_discover_tests(server_${name} TEST_PREFIX "server." DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 120)
+                       PROPERTIES TIMEOUT 120 ENVIRONMENT "${GEODESIC_SERVER_TEST_ENV}")
 endforeach()
 
 # Python stubs, generated at build time from the same protos (plus the health and reflection

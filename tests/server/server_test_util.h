@@ -168,10 +168,17 @@ inline v1::ShootRequest EndlessShoot() {
   return r;
 }
 
+/// Time allowances are this many times longer under ThreadSanitizer (5-15x slower code).
+#if defined(__SANITIZE_THREAD__)
+inline constexpr double kSlowdown = 10.0;
+#else
+inline constexpr double kSlowdown = 1.0;
+#endif
+
 /// Waits up to `timeout_s` for the server's in-flight solve count to reach `n`.
 inline bool WaitForInFlight(const GeodesicServer& server, int n, double timeout_s) {
   const auto end = std::chrono::steady_clock::now() +
-                   std::chrono::microseconds(static_cast<long>(timeout_s * 1e6));
+                   std::chrono::microseconds(static_cast<long>(timeout_s * kSlowdown * 1e6));
   while (std::chrono::steady_clock::now() < end) {
     if (const_cast<GeodesicServer&>(server).service().solves_in_flight() == n) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));

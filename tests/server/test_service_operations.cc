@@ -19,13 +19,15 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// A request after a stopped one must succeed promptly: the worker and slot are free.
-void ExpectServerFree(TestServer& ts) {
+// A request after a stopped one must succeed promptly: the worker and slot are free (and, for
+// a two-point follow-up, core's Ipopt lock too).
+void ExpectServerFree(TestServer& ts, bool two_point = true) {
   ASSERT_TRUE(WaitForInFlight(*ts.server, 0, 2.0)) << "the stopped solve still holds its slot";
   const auto start = Clock::now();
-  const auto result = CallTwoPoint(ts.stub.get(), SmallTwoPoint(), 10);
-  EXPECT_TRUE(result.status.ok()) << result.status.error_message();
-  EXPECT_LT(SecondsSince(start), 5.0);
+  const grpc::Status status = two_point ? CallTwoPoint(ts.stub.get(), SmallTwoPoint(), 60).status
+                                        : CallShoot(ts.stub.get(), PaperShoot('a'), 60).status;
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  EXPECT_LT(SecondsSince(start), 5.0 * kSlowdown);
 }
 
 TEST(Deadline, StopsAnEndlessShoot) {
@@ -38,7 +40,7 @@ TEST(Deadline, StopsAnEndlessShoot) {
   EXPECT_EQ(result.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED)
       << result.status.error_message();
   EXPECT_TRUE(result.messages.empty());
-  EXPECT_LT(elapsed, 2.0);
+  EXPECT_LT(elapsed, 2.0 * kSlowdown);
   ExpectServerFree(ts);
 }
 
@@ -50,7 +52,7 @@ TEST(Deadline, ServerSolveCapStopsAnEndlessShoot) {
   EXPECT_EQ(result.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   EXPECT_NE(result.status.error_message().find("server's limit"), std::string::npos)
       << result.status.error_message();
-  ExpectServerFree(ts);
+  ExpectServerFree(ts, /*two_point=*/false);  // a shoot fits in the 0.2 s cap even under TSan
 }
 
 TEST(Cancel, StopsAnEndlessShoot) {
@@ -68,7 +70,7 @@ TEST(Cancel, StopsAnEndlessShoot) {
   }
   EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
   ASSERT_TRUE(WaitForInFlight(*ts.server, 0, 2.0));
-  EXPECT_LT(SecondsSince(start), 1.0) << "the solve did not notice the cancellation";
+  EXPECT_LT(SecondsSince(start), 1.0 * kSlowdown) << "the solve did not notice the cancellation";
   ExpectServerFree(ts);
 }
 
@@ -89,7 +91,7 @@ TEST(Deadline, StopsALongTwoPointSolve) {
   EXPECT_EQ(result.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED)
       << result.status.error_message();
   for (const auto& m : result.messages) EXPECT_TRUE(m.has_progress());
-  EXPECT_LT(SecondsSince(start), 3.0);
+  EXPECT_LT(SecondsSince(start), 3.0 * kSlowdown);
   ExpectServerFree(ts);
 }
 
@@ -106,7 +108,7 @@ TEST(ConcurrencyCap, RejectsBeyondTheCapAndRecovers) {
   const auto rejected = CallTwoPoint(ts.stub.get(), SmallTwoPoint(), 10);
   EXPECT_EQ(rejected.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED)
       << rejected.status.error_message();
-  EXPECT_LT(SecondsSince(start), 1.0) << "must answer at once, not queue";
+  EXPECT_LT(SecondsSince(start), 1.0 * kSlowdown) << "must answer at once, not queue";
   const auto rejected_shoot = CallShoot(ts.stub.get(), PaperShoot('a'), 10);
   EXPECT_EQ(rejected_shoot.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
 
