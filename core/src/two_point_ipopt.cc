@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <mutex>
 #include <optional>
-#include <regex>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
@@ -344,10 +344,10 @@ void SetOptions(Ipopt::OptionsList& o, const EnergyProblem& problem,
 
 int ParseDerivativeErrors(const std::string& text) {
   if (text.find("No errors detected by derivative checker") != std::string::npos) return 0;
-  std::smatch match;
-  static const std::regex kDetected("Derivative checker detected ([0-9]+) error");
-  if (std::regex_search(text, match, kDetected)) return std::stoi(match[1].str());
-  return -1;
+  static constexpr char kDetected[] = "Derivative checker detected ";
+  const size_t at = text.find(kDetected);
+  if (at == std::string::npos) return -1;
+  return static_cast<int>(std::strtol(text.c_str() + at + sizeof(kDetected) - 1, nullptr, 10));
 }
 
 }  // namespace
