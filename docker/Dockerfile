@@ -7,9 +7,9 @@
 #     -f docker/Dockerfile -t geodesic .
 # (--format docker: the OCI image format has no HEALTHCHECK.)
 
-# debian:bookworm from a registry, or a local base such as localhost/bookworm-base made by
+# debian:bookworm-slim from a registry, or a local base such as localhost/bookworm-base made by
 # `debootstrap --variant=minbase bookworm` where no registry is reachable.
-ARG BASE_IMAGE=debian:bookworm
+ARG BASE_IMAGE=debian:bookworm-slim
 
 # ---------------------------------------------------------------------------------------------
 FROM ${BASE_IMAGE} AS build
@@ -18,7 +18,7 @@ ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get -o Acquire::Languages=none update \
  && apt-get install -y --no-install-recommends \
       g++ cmake ninja-build pkg-config ccache \
-      libeigen3-dev coinor-libipopt-dev \
+      libeigen3-dev coinor-libipopt-dev libblas-dev liblapack-dev \
       libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc grpc-proto \
       libspdlog-dev libfmt-dev libcli11-dev \
  && rm -rf /var/lib/apt/lists/*

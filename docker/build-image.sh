@@ -21,6 +21,8 @@
 set -euo pipefail
 
 readonly BASE_TAG=localhost/bookworm-base:latest
+# Bump when make_base_tarball changes: a base image or tarball of another version is remade.
+readonly BASE_VERSION=2
 readonly SUITE=bookworm
 
 die() {
@@ -85,16 +87,23 @@ host_mirror() {
 }
 
 # podman and buildah share /var/lib/containers/storage, so either one sees the base image.
+# True when the base image exists and was made by this version of the script.
 base_exists() {
+  local version
   if [[ $engine == buildah ]]; then
-    buildah inspect --type image "$BASE_TAG" >/dev/null 2>&1
+    version=$(buildah inspect --type image \
+      --format '{{index .OCIv1.Config.Labels "geodesic.base-version"}}' "$BASE_TAG" 2>/dev/null)
   else
-    geodesic_podman image exists "$BASE_TAG"
+    version=$(geodesic_podman image inspect \
+      --format '{{index .Config.Labels "geodesic.base-version"}}' "$BASE_TAG" 2>/dev/null)
   fi
+  [[ $version == "$BASE_VERSION" ]]
 }
 
-# Writes $cache_dir/bookworm-minbase.tar: a debootstrap minbase root filesystem with apt sources
-# laid out like the official debian:bookworm image (main, updates and security).
+# Writes the base tarball: a debootstrap minbase root filesystem with apt sources laid out like
+# the official debian:bookworm image (main, updates and security), slimmed like
+# debian:bookworm-slim (no docs but copyrights, no man pages, no translations: 127 -> 80 MB),
+# also for the packages installed later.
 make_base_tarball() {
   local tarball=$1 mirror security rootfs
   command -v debootstrap >/dev/null ||
@@ -124,6 +133,21 @@ Suites: $SUITE-security
 Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
 EOF
+  cat >"$rootfs/etc/dpkg/dpkg.cfg.d/geodesic-slim" <<EOF
+path-exclude /usr/share/doc/*
+path-include /usr/share/doc/*/copyright
+path-exclude /usr/share/man/*
+path-exclude /usr/share/groff/*
+path-exclude /usr/share/info/*
+path-exclude /usr/share/lintian/*
+path-exclude /usr/share/linda/*
+path-exclude /usr/share/locale/*
+path-include /usr/share/locale/locale.alias
+EOF
+  find "$rootfs/usr/share/doc" -mindepth 1 ! -type d ! -name copyright -delete
+  find "$rootfs/usr/share/doc" -mindepth 1 -depth -type d -empty -delete
+  find "$rootfs/usr/share/locale" -mindepth 1 -maxdepth 1 ! -name locale.alias -exec rm -rf {} +
+  rm -rf "$rootfs"/usr/share/{man,groff,info,lintian,linda}/*
   # As in the official image: no package lists or caches; the engine provides resolv.conf and
   # hostname at run time.
   rm -rf "$rootfs"/var/lib/apt/lists/* "$rootfs"/var/cache/apt/*.bin \
@@ -138,7 +162,7 @@ EOF
 }
 
 ensure_base() {
-  local tarball=$cache_dir/$SUITE-minbase.tar
+  local tarball=$cache_dir/$SUITE-minbase-v$BASE_VERSION.tar
   if ((rebuild_base)); then
     rm -f "$tarball"
   elif base_exists; then
@@ -150,6 +174,7 @@ ensure_base() {
   fi
   log "importing $tarball as $BASE_TAG"
   local changes=(--change 'ENV PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin'
+    --change "LABEL geodesic.base-version=$BASE_VERSION"
     --change 'CMD ["bash"]')
   if [[ $engine == buildah ]]; then
     # buildah has no import: build a one-layer image from the tarball.
@@ -157,7 +182,8 @@ ensure_base() {
     ctr=$(buildah from scratch) || die "buildah from scratch failed"
     buildah add "$ctr" "$tarball" / >/dev/null || die "buildah add $tarball failed"
     buildah config --env PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-      --cmd bash "$ctr" || die "buildah config failed"
+      --label "geodesic.base-version=$BASE_VERSION" --cmd bash "$ctr" ||
+      die "buildah config failed"
     buildah commit --rm "$ctr" "$BASE_TAG" >/dev/null || die "buildah commit failed"
   else
     geodesic_podman import --quiet "${changes[@]}" "$tarball" "$BASE_TAG" >/dev/null ||

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Sourced by docker/build-image.sh and tests/docker/*: how to call podman on machines like CI's.
 #
 # - Runtime: crun fails on hybrid cgroup hierarchies ("cgroups in hybrid mode not supported"),
@@ -24,7 +25,9 @@ geodesic_podman() {
 # Prints the --ulimit flags for podman run/build, one per line.
 geodesic_podman_ulimits() {
   if [[ -n ${GEODESIC_PODMAN_ULIMITS+set} ]]; then
-    printf '%s\n' $GEODESIC_PODMAN_ULIMITS
+    local flag
+    # shellcheck disable=SC2086 # word splitting wanted: "--ulimit a --ulimit b"
+    for flag in $GEODESIC_PODMAN_ULIMITS; do echo "$flag"; done
     return
   fi
   local nofile nproc

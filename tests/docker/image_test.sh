@@ -20,8 +20,8 @@ repo=${1:?usage: image_test.sh REPO_ROOT HOST_CLI}
 host_cli=${2:?usage: image_test.sh REPO_ROOT HOST_CLI}
 tag=${GEODESIC_TEST_IMAGE:-localhost/geodesic:test}
 name=geodesic-image-test-$$
-grace=10       # podman/docker stop timeout, s (then SIGKILL: exit 137)
-drain=6        # the server's own drain grace, s (< grace)
+grace=30       # podman/docker stop timeout, s (then SIGKILL: exit 137)
+drain=20       # the server's own drain grace, s (< grace)
 py=/usr/bin/python3
 work=$(mktemp -d)
 t_start=$SECONDS
@@ -52,6 +52,9 @@ elif command -v podman >/dev/null; then
   engine=podman
   ctr() { geodesic_podman "$@"; }
   mapfile -t ulimits < <(geodesic_podman_ulimits)
+  # No systemd here to run podman's periodic health timer: the test runs the image's
+  # HEALTHCHECK itself with `podman healthcheck run`.
+  ulimits+=(--health-interval disable)
   timeout 60 podman info >/dev/null 2>"$work/info.err" ||
     fail "podman is installed but does not work here: $(cat "$work/info.err")"
 else
@@ -129,13 +132,20 @@ step "host CLI against $hostport"
   fail "the host CLI cannot reach the server through $hostport"
 
 # -- 6. SIGTERM with a solve in flight -------------------------------------------------------
-# A two-point solve that takes a few seconds, started from the host, so that it is in flight
-# when the stop arrives; the drain must let it finish.
+# A two-point solve that takes seconds (3R, N = 6000, unpolished), started from the host; the
+# stop is sent once its streamed Ipopt progress shows it running, and the drain must let it
+# finish.
 step "stop (SIGTERM, grace ${grace} s) with a solve in flight"
-"$host_cli" solve --example c --nodes 400 --samples 11 --format json --deadline 60 \
-  --server "$hostport" >"$work/inflight.json" 2>"$work/inflight.err" &
+"$host_cli" solve --example c --nodes 6000 --no-polish --samples 11 --format json --deadline 60 \
+  --progress on --server "$hostport" >"$work/inflight.json" 2>"$work/inflight.err" &
 inflight=$!
-sleep 1.5
+for _ in $(seq 1 300); do
+  grep -q 'iteration 1 ' "$work/inflight.err" && break
+  kill -0 "$inflight" 2>/dev/null || break
+  sleep 0.1
+done
+grep -q 'iteration 1 ' "$work/inflight.err" ||
+  fail "the solve meant to be in flight shows no progress: $(tr '\r' '\n' <"$work/inflight.err" | tail -n 3)"
 t0=$(date +%s.%N)
 ctr stop -t "$grace" "$name" >/dev/null || fail "'$engine stop' failed"
 stop_s=$("$py" -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.2f}')" \
@@ -151,9 +161,8 @@ grep -q shutdown_complete "$work/server.log" ||
   fail "the server log has no shutdown_complete event:$(tail -n 5 "$work/server.log")"
 "$py" -c "import sys; sys.exit(0 if float(sys.argv[1]) < float(sys.argv[2]) else 1)" \
   "$stop_s" "$grace" || fail "the stop took ${stop_s} s, not within the ${grace} s grace"
-if ! grep -q '"in_flight":[1-9]' "$work/server.log"; then
-  echo "note: the in-flight solve had already finished when SIGTERM arrived" >&2
-fi
+grep -E -q 'in_flight("?[:=])[1-9]' "$work/server.log" ||
+  fail "the server saw no call in flight at SIGTERM, so the drain was not tested"
 ((inflight_rc == 0)) ||
   fail "the solve in flight during SIGTERM failed (exit $inflight_rc): $(cat "$work/inflight.err")"
 

@@ -207,10 +207,10 @@ def main():
             if cancelled:
                 hint = ("\nThe stopping server CANCELLED a call that reached it as it began to shut "
                         "down: gRPC's Server::Shutdown cancels calls not yet matched to a handler "
-                        "(grpc/grpc#41785), and CANCELLED is not retried. A graceful stop needs "
-                        "a lame-duck period (NOT_SERVING for a moment before Shutdown) and "
-                        "clients that watch health (service config \"healthCheckConfig\") so "
-                        "that they stop picking the server before it shuts down.")
+                        "(grpc/grpc#41785), and the client does not retry CANCELLED. Fixes: the "
+                        "client retries CANCELLED too (every RPC here is read-only), or the "
+                        "server reports NOT_SERVING for a lame-duck moment before Shutdown and "
+                        "clients watch health (service config \"healthCheckConfig\").")
             fail(f"phase 2: CLI exit {code} after server {victim.index} stopped:\n{output}{hint}")
         check_all_ok(rows, output, "phase 2")
         try:
