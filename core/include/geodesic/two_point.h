@@ -80,6 +80,7 @@ struct TwoPointResult {
   std::vector<int> wrap;          ///< k per joint (0 when not wrapped)
   double length = std::numeric_limits<double>::quiet_NaN();  ///< ∫ √(q'ᵀ g q') ds
   double energy = std::numeric_limits<double>::quiet_NaN();  ///< ½ ∫ q'ᵀ g q' ds, s in [0,1]
+  /// max-norm of q(1; v0) − q1_target by shooting, from the polish; NaN when it did not run.
   double endpoint_residual = std::numeric_limits<double>::quiet_NaN();
   VectorXd v0;                    ///< dq/ds at s = 0 (s in [0, 1])
   bool polished = false;          ///< the polish ran
@@ -95,7 +96,9 @@ struct TwoPointResult {
 /// Validates the input and returns an error Status for bad input (sizes, NaN, q0/q1 outside the
 /// limits, N out of range, singular metric at an endpoint). Otherwise solves and reports the
 /// outcome in the result; an unconverged answer is flagged, never passed off as a geodesic.
-/// Thread-safe: concurrent calls are allowed (Ipopt/MUMPS sections are serialized internally).
+/// Thread-safe: concurrent calls are allowed. The Ipopt solves themselves (MUMPS keeps global
+/// state) are serialized by one process-wide lock; validation, polish, baseline and sampling run in
+/// parallel. Each thread keeps up to two IpoptApplications for reuse.
 StatusOr<TwoPointResult> SolveTwoPoint(const Metric& metric, const VectorRef& q0,
                                        const VectorRef& q1, const TwoPointOptions& options,
                                        const ProgressCallback& progress = {});
