@@ -51,7 +51,8 @@ if(GEODESIC_PYTHON AND GEODESIC_GRPC_PYTHON_PLUGIN AND EXISTS ${_grpc_proto_dir}
   add_test(NAME server.python_client
            COMMAND ${GEODESIC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_client.py
                    --server $<TARGET_FILE:geodesic_server> --stubs ${_py_out})
-  set_tests_properties(server.python_client PROPERTIES TIMEOUT 120)
+  set_tests_properties(server.python_client PROPERTIES TIMEOUT 120
+                       ENVIRONMENT "${GEODESIC_SERVER_TEST_ENV}")
 else()
   message(WARNING "python3-grpcio stubs cannot be generated (need /usr/bin/python3, "
                   "grpc_python_plugin, grpc-proto): server.python_client not registered")
