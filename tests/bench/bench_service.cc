@@ -6,8 +6,13 @@
 //   build-server/tests/bench/bench_service 2>/dev/null    # the server logs one line per request
 //
 // Counters: rps (requests per second, all threads), p50_ms / p99_ms (per-request latency over
-// all threads). Note: core serializes Ipopt solves process-wide (Ipopt 3.11 + MUMPS are not
-// thread-safe), so concurrency raises throughput only by overlapping the non-Ipopt parts.
+// all threads), cpu_ms (CPU time of the whole process per request: client + server + core);
+// for the service also server_ms / solve_ms (means of the summaries' server_seconds, the whole
+// handler, and solve_seconds, core's SolveTwoPoint inside it). Note:
+// core serializes Ipopt solves process-wide (Ipopt 3.11 + MUMPS are not thread-safe), so
+// concurrency raises throughput only by overlapping the non-Ipopt parts.
+
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -53,6 +58,12 @@ v1::SolveTwoPointRequest Request() {
   return r;
 }
 
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // Per-request latencies of one benchmark run, from all its threads.
 struct Latencies {
   std::mutex mutex;
@@ -62,9 +73,19 @@ struct Latencies {
     ms.push_back(v);
   }
   // Called by thread 0 after the loop: every thread's samples are in (the loop ends on a barrier).
+  double cpu_start_s = 0;
+  // Thread 0 calls Start() before its loop and Report() after it.
+  void Start() {
+    ms.clear();
+    cpu_start_s = ProcessCpuSeconds();
+  }
   void Report(benchmark::State& state) {
     std::lock_guard<std::mutex> lock(mutex);
     if (ms.empty()) return;
+    // CPU of the whole process (client, server, core) per request: unlike wall time, this does
+    // not depend on what else the machine runs.
+    state.counters["cpu_ms"] =
+        (ProcessCpuSeconds() - cpu_start_s) * 1e3 / static_cast<double>(ms.size());
     std::sort(ms.begin(), ms.end());
     const auto at = [&](double p) {
       return ms[static_cast<size_t>(p * static_cast<double>(ms.size() - 1))];
@@ -81,7 +102,7 @@ void SetRate(benchmark::State& state) {
 
 void BM_CoreTwoPoint(benchmark::State& state) {
   static Latencies latencies;
-  if (state.thread_index() == 0) latencies.ms.clear();
+  if (state.thread_index() == 0) latencies.Start();
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
   TwoPointOptions options;
   options.nodes = kNodes;
@@ -120,27 +141,36 @@ std::shared_ptr<grpc::Channel> Channel() {
 
 void BM_ServiceTwoPoint(benchmark::State& state) {
   static Latencies latencies;
-  if (state.thread_index() == 0) latencies.ms.clear();
+  if (state.thread_index() == 0) latencies.Start();
   auto stub = v1::GeodesicService::NewStub(Channel());
   const v1::SolveTwoPointRequest request = Request();
   v1::SolveTwoPointResponse response;
+  double server_ms = 0, solve_ms = 0;  // as reported in the summaries' timings
   for (auto _ : state) {
     const auto start = Clock::now();
     grpc::ClientContext context;
     auto reader = stub->SolveTwoPoint(&context, request);
     int samples = 0;
     bool converged = false;
+    double server_s = 0, solve_s = 0;
     while (reader->Read(&response)) {
       if (response.has_samples()) samples += response.samples().samples_size();
       if (response.has_summary()) {
         converged = response.summary().outcome() == v1::TWO_POINT_OUTCOME_CONVERGED;
+        server_s = response.summary().timings().server_seconds();
+        solve_s = response.summary().timings().solve_seconds();
       }
     }
     const grpc::Status status = reader->Finish();
     latencies.Add(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    server_ms += server_s * 1e3;
+    solve_ms += solve_s * 1e3;
     if (!status.ok() || !converged || samples != kSamples) state.SkipWithError("request failed");
   }
   SetRate(state);
+  // Means per request: the server's whole handler and core's solve inside it.
+  state.counters["server_ms"] = benchmark::Counter(server_ms, benchmark::Counter::kAvgIterations);
+  state.counters["solve_ms"] = benchmark::Counter(solve_ms, benchmark::Counter::kAvgIterations);
   if (state.thread_index() == 0) latencies.Report(state);
 }
 
