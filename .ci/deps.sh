@@ -16,7 +16,8 @@ packages=(
   python3-grpcio python3-protobuf python3-scipy python3-numpy python3-yaml
 )
 if [[ "${GEODESIC_WITH_CONTAINER_TOOLS:-0}" == 1 ]]; then
-  packages+=(podman buildah debootstrap uidmap fuse-overlayfs slirp4netns)
+  packages+=(podman buildah runc debootstrap uidmap netavark aardvark-dns iptables
+             fuse-overlayfs slirp4netns)
 fi
 
 missing=()

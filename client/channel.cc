@@ -124,6 +124,10 @@ std::optional<std::string> ResolveTarget(const std::string& server, std::string*
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target) {
   grpc::ChannelArguments args;
   args.SetLoadBalancingPolicyName("round_robin");
+  // Every RPC of the service is read-only, so retrying is safe. CANCELLED is retried as well:
+  // a server that is draining (SIGTERM) cancels calls that reached it but were not yet handed to
+  // a handler (gRPC's Server::Shutdown), and another replica can answer them. gRPC retries
+  // only before any response message arrived, and never a cancel made by this client.
   args.SetServiceConfigJSON(R"({
     "loadBalancingConfig": [{"round_robin": {}}],
     "methodConfig": [{
@@ -133,7 +137,7 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target) {
         "initialBackoff": "0.05s",
         "maxBackoff": "0.5s",
         "backoffMultiplier": 2,
-        "retryableStatusCodes": ["UNAVAILABLE"]
+        "retryableStatusCodes": ["UNAVAILABLE", "CANCELLED"]
       }
     }]
   })");
