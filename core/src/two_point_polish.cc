@@ -22,7 +22,6 @@ class VariationalRhs {
   explicit VariationalRhs(const Metric& metric) : metric_(metric), n_(metric.dim()) {
     const int n = n_;
     eval_.Resize(n, 2);
-    llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
     s_.resize(n, n);
     drq_.resize(n, n);
     drv_.resize(n, n);
