@@ -15,13 +15,7 @@ namespace {
 
 using testing::IsErrorWithField;
 using testing::IsOk;
-
-VectorXd Vec(std::initializer_list<double> v) {
-  VectorXd out(static_cast<Eigen::Index>(v.size()));
-  int i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
+using testing::Vec;
 
 class TwoPointBadInput : public ::testing::Test {
  protected:

@@ -16,13 +16,7 @@ namespace geodesic {
 namespace {
 
 using testing::IsOk;
-
-VectorXd Vec(std::initializer_list<double> v) {
-  VectorXd out(static_cast<Eigen::Index>(v.size()));
-  int i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
+using testing::Vec;
 
 struct Case {
   MetricPtr metric;

@@ -17,13 +17,7 @@ namespace {
 
 using std::numbers::pi;
 using testing::IsOk;
-
-VectorXd Vec(std::initializer_list<double> v) {
-  VectorXd out(static_cast<Eigen::Index>(v.size()));
-  int i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
+using testing::Vec;
 
 MetricPtr Kinetic2R() { return *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic}); }
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <iostream>
 #include <random>
 #include <string>
@@ -25,6 +26,14 @@ namespace geodesic::testing {
 
 /// A std::mt19937_64 whose seed is printed and recorded in the test XML, so any failure can be
 /// replayed.
+/// A VectorXd from a brace list: Vec({1.0, 2.0}).
+inline VectorXd Vec(std::initializer_list<double> v) {
+  VectorXd out(static_cast<Eigen::Index>(v.size()));
+  int i = 0;
+  for (double x : v) out[i++] = x;
+  return out;
+}
+
 inline std::mt19937_64 SeededRng(std::uint64_t seed) {
   std::cout << "[ seed     ] " << seed << std::endl;
   ::testing::Test::RecordProperty("seed", std::to_string(seed));
