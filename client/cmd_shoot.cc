@@ -86,18 +86,7 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
   const grpc::Status status = reader->Finish();
   RequestResult result;
   result.peer = context.peer();
-  if (!status.ok()) {
-    if (!quiet) PrintRpcError(status, "Shoot", std::cerr);
-    result.exit_code = ExitCodeFor(status, true);
-    result.brief = std::string(GrpcCodeName(status.error_code())) + ": " + status.error_message();
-    return result;
-  }
-  if (!have_summary) {
-    if (!quiet) std::cerr << "error: Shoot stream ended without a summary\n";
-    result.exit_code = kExitServerError;
-    result.brief = "no summary";
-    return result;
-  }
+  if (!StreamSucceeded(status, have_summary, "Shoot", quiet, &result)) return result;
   const double client_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool completed = summary.outcome() == v1::SHOOT_OUTCOME_COMPLETED;

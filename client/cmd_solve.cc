@@ -133,18 +133,7 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
   const grpc::Status status = reader->Finish();
   RequestResult result;
   result.peer = context.peer();
-  if (!status.ok()) {
-    if (!quiet) PrintRpcError(status, "SolveTwoPoint", std::cerr);
-    result.exit_code = ExitCodeFor(status, true);
-    result.brief = std::string(GrpcCodeName(status.error_code())) + ": " + status.error_message();
-    return result;
-  }
-  if (!have_summary) {
-    if (!quiet) std::cerr << "error: SolveTwoPoint stream ended without a summary\n";
-    result.exit_code = kExitServerError;
-    result.brief = "no summary";
-    return result;
-  }
+  if (!StreamSucceeded(status, have_summary, "SolveTwoPoint", quiet, &result)) return result;
   const double client_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool converged = summary.outcome() == v1::TWO_POINT_OUTCOME_CONVERGED;

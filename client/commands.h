@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include <grpcpp/support/status.h>
 #include <CLI/CLI.hpp>
 
 #include "cli_options.h"
@@ -25,6 +26,12 @@ struct RequestResult {
   std::string peer;   ///< grpc::ClientContext::peer() of the call
   std::string brief;  ///< "OK CONVERGED length 1.732", "INVALID_ARGUMENT: ..."
 };
+
+/// Turns the end of a streaming call into *result when it failed: a non-OK status (printed
+/// unless quiet) or a stream without its summary. Returns true when the call succeeded and the
+/// caller goes on with the summary.
+bool StreamSucceeded(const grpc::Status& status, bool have_summary, const char* method, bool quiet,
+                     RequestResult* result);
 
 /// Runs `once` options.repeat times. With repeat == 1 the request prints its normal output
 /// (once(false)); otherwise each request runs quietly and one line per request plus a per-peer

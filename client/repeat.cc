@@ -7,6 +7,23 @@
 
 namespace geodesic::cli {
 
+bool StreamSucceeded(const grpc::Status& status, bool have_summary, const char* method, bool quiet,
+                     RequestResult* result) {
+  if (!status.ok()) {
+    if (!quiet) PrintRpcError(status, method, std::cerr);
+    result->exit_code = ExitCodeFor(status, true);
+    result->brief = std::string(GrpcCodeName(status.error_code())) + ": " + status.error_message();
+    return false;
+  }
+  if (!have_summary) {
+    if (!quiet) std::cerr << "error: " << method << " stream ended without a summary\n";
+    result->exit_code = kExitServerError;
+    result->brief = "no summary";
+    return false;
+  }
+  return true;
+}
+
 int RunRepeated(const ConnectionOptions& options,
                 const std::function<RequestResult(bool quiet)>& once) {
   if (options.repeat <= 1) return once(false).exit_code;
