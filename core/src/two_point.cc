@@ -266,6 +266,29 @@ std::vector<std::vector<int>> WrapCandidates(const VectorXd& q0, const VectorXd&
   return out;
 }
 
+// An alternative wrap-around image is solved in full only when a cheap coarse solve says that it
+// can beat the best length found so far. The long way round often runs through a configuration
+// where the metric is singular (the folded 2R arm under the arc-length metric), and a full solve
+// there spends its whole iteration cap: ~1.4 s against ~20 ms for the solve that wins.
+// The margin is generous because a coarse midpoint-rule length is off by O(h²) either way.
+constexpr int kProbeNodes = 16;
+constexpr int kProbeMaxIterations = 30;
+constexpr double kProbeTolerance = 1e-4;
+constexpr double kProbeLengthMargin = 1.1;
+
+bool MayBeShorter(const Metric& metric, const VectorXd& q0, const VectorXd& target,
+                  const TwoPointOptions& options, const VectorXd& lower, const VectorXd& upper,
+                  double best_length) {
+  TwoPointOptions probe = options;
+  probe.nodes = std::min(options.nodes, kProbeNodes);
+  probe.polish = false;
+  probe.tolerance = std::max(options.tolerance, kProbeTolerance);
+  probe.max_iterations = std::min(options.max_iterations, kProbeMaxIterations);
+  const TwoPointResult r =
+      SolveCandidate(metric, q0, target, probe, lower, upper, ProgressCallback{});
+  return r.outcome == TwoPointOutcome::kConverged && r.length < kProbeLengthMargin * best_length;
+}
+
 }  // namespace
 
 StatusOr<TwoPointResult> SolveTwoPoint(const Metric& metric, const VectorRef& q0_in,
@@ -309,6 +332,10 @@ StatusOr<TwoPointResult> SolveTwoPoint(const Metric& metric, const VectorRef& q0
     for (int i = 0; i < n; ++i) c.target[i] += kTwoPi * wrap[static_cast<size_t>(i)];
     // A wrapped target must be checked like q1 was: the metric may differ at q1 + 2πk.
     if (c.target != q1 && !CheckPositiveDefinite(metric, c.target, "q1", &ws).ok()) continue;
+    if (best && best->result.outcome == TwoPointOutcome::kConverged &&
+        !MayBeShorter(metric, q0, c.target, options, lower, upper, best->result.length)) {
+      continue;
+    }
     c.result = SolveCandidate(metric, q0, c.target, options, lower, upper, progress);
     c.result.q1_target = c.target;
     c.result.wrap = c.wrap;
