@@ -31,6 +31,11 @@ if(GEODESIC_WERROR)
   target_compile_options(geodesic_warnings INTERFACE -Werror)
 endif()
 
+if(NOT GEODESIC_SANITIZE STREQUAL "")
+  # GCC 12's sanitizer instrumentation makes -Wmaybe-uninitialized fire inside libstdc++'s
+  # std::regex/std::function (false positives; GCC documents that -fsanitize can add warnings).
+  target_compile_options(geodesic_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 if(GEODESIC_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
