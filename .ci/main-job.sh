@@ -27,6 +27,7 @@ echo "== Paper case (a): planar 2R, arc-length metric, two-point geodesic"
 "${cli[@]}" solve --server "$addr" --example a --plot out/paper-2r-arc-length.svg
 echo
 echo "== Paper case (b): planar 2R, kinetic-energy metric, initial-value geodesic"
-"${cli[@]}" shoot --server "$addr" --example b --t-final 3 --rows 7 --plot out/paper-2r-kinetic.svg
+"${cli[@]}" shoot --server "$addr" --example b --t-final 3 --rows 7
 echo
-echo "Figures: out/paper-2r-arc-length.svg out/paper-2r-kinetic.svg"
+echo "Figure (joint angles and rates, end-effector path against the joint-interpolation"
+echo "baseline, metric speed): out/paper-2r-arc-length.svg"
