@@ -272,6 +272,7 @@ std::vector<std::vector<int>> WrapCandidates(const VectorXd& q0, const VectorXd&
 // there spends its whole iteration cap: ~1.4 s against ~20 ms for the solve that wins.
 // The margin is generous because a coarse midpoint-rule length is off by O(h²) either way.
 constexpr int kProbeNodes = 16;
+constexpr int kBaselineSamples = 101;
 constexpr int kProbeMaxIterations = 30;
 constexpr double kProbeTolerance = 1e-4;
 constexpr double kProbeLengthMargin = 1.1;
@@ -354,8 +355,10 @@ StatusOr<TwoPointResult> SolveTwoPoint(const Metric& metric, const VectorRef& q0
   if (result.outcome == TwoPointOutcome::kConverged && !result.polish_succeeded) {
     result.discretization_error = DiscretizationError(metric, result, q0, options, lower, upper);
   }
+  // Enough samples of the baseline path to draw it (the paper's Fig. 3b): under most metrics its
+  // end-effector path is curved.
   StatusOr<BaselineResult> baseline =
-      JointInterpolationBaseline(metric, q0, result.q1_target, nullptr, 2);
+      JointInterpolationBaseline(metric, q0, result.q1_target, nullptr, kBaselineSamples);
   if (baseline.ok()) result.baseline = std::move(baseline).value();
   result.timings.total_s = Seconds(t_start, Clock::now());
   return result;

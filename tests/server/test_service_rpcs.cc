@@ -125,8 +125,18 @@ TEST(TwoPointRpc, StreamMatchesCoreSolve) {
   EXPECT_EQ(summary.polished(), core->polished);
   EXPECT_NEAR(summary.baseline().length(), core->baseline.length, 1e-12);
   EXPECT_LE(summary.length(), summary.baseline().length());  // a geodesic is never longer
-  ASSERT_GT(summary.baseline().path_size(), 1);
-  ASSERT_EQ(summary.baseline().ee_path_size(), summary.baseline().path_size());
+  // Enough samples to draw the baseline's curved end-effector path, equally spaced on the
+  // joint-space segment q0 -> q1_target.
+  const int baseline_samples = summary.baseline().path_size();
+  ASSERT_GE(baseline_samples, 50);
+  ASSERT_EQ(summary.baseline().ee_path_size(), baseline_samples);
+  for (int k = 0; k < baseline_samples; ++k) {
+    const double s = static_cast<double>(k) / (baseline_samples - 1);
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_NEAR(summary.baseline().path(k).q(j),
+                  request.q0(j) + s * (summary.q1_target(j) - request.q0(j)), 1e-12);
+    }
+  }
   for (int k = 0; k < summary.baseline().path_size(); ++k) {
     const Eigen::Vector3d ee =
         PaperPlanar2R()->EndEffectorPosition(Vec(summary.baseline().path(k).q()));
