@@ -30,9 +30,12 @@ step "tests under ASan+UBSan"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE image --timeout 900
 
-step "build (TSan)"
-configure_and_build build-tsan -DGEODESIC_SANITIZE=thread -DGEODESIC_BUILD_BENCHMARKS=OFF
+step "build (TSan, server and its tests)"
+cmake -S . -B build-tsan -G Ninja -DGEODESIC_WERROR=ON -DGEODESIC_SANITIZE=thread \
+  -DGEODESIC_BUILD_BENCHMARKS=OFF >/dev/null
+ninja -C build-tsan -j "$jobs" tests/server/all geodesic_server
 step "server tests under TSan"
-TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
-  ctest --test-dir build-tsan --output-on-failure -j "$jobs" -R '^server\.' --timeout 900
+# (tests/server/CMakeLists.txt sets TSAN_OPTIONS with its suppressions for Debian's
+# uninstrumented gRPC and Abseil.)
+ctest --test-dir build-tsan --output-on-failure -j "$jobs" -R '^server\.' --timeout 900
 step "done"
