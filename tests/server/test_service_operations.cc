@@ -77,8 +77,12 @@ TEST(Cancel, StopsAnEndlessShoot) {
 // A two-point solve large enough to run for seconds, stopped by the deadline within one Ipopt
 // iteration.
 TEST(Deadline, StopsALongTwoPointSolve) {
-  TestServer ts;
-  v1::SolveTwoPointRequest request = SmallTwoPoint(v1::METRIC_KIND_KINETIC, 8000);
+  // N = 30000: ~1 s per Ipopt iteration and several seconds in all on an idle core, so the
+  // 0.5 s deadline always falls inside the solve.
+  ServiceLimits limits;
+  limits.max_nodes = 30000;
+  TestServer ts(limits);
+  v1::SolveTwoPointRequest request = SmallTwoPoint(v1::METRIC_KIND_KINETIC, 30000);
   request.mutable_robot()->set_builtin_name("planar3r");
   request.clear_q0();
   request.clear_q1();
