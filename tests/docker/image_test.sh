@@ -91,7 +91,7 @@ step "built in ${build_s} s; image size $((size / 1000000)) MB ($size bytes)"
 step "starting container $name"
 ctr run -d --name "$name" "${ulimits[@]}" \
   --read-only --tmpfs /tmp --cap-drop ALL --security-opt no-new-privileges \
-  -p 127.0.0.1::50051 -e GEODESIC_SHUTDOWN_GRACE_SECONDS=$drain -e GEODESIC_MAX_NODES=30000 "$tag" >/dev/null ||
+  -p 127.0.0.1::50051 -e GEODESIC_SHUTDOWN_GRACE_SECONDS=$drain -e GEODESIC_MAX_NODES=60000 "$tag" >/dev/null ||
   fail "'$engine run' could not start the image: the container runtime does not work here"
 
 # -- 3. Healthy ------------------------------------------------------------------------------
@@ -132,12 +132,12 @@ step "host CLI against $hostport"
   fail "the host CLI cannot reach the server through $hostport"
 
 # -- 6. SIGTERM with a solve in flight -------------------------------------------------------
-# A two-point solve that takes seconds (3R, N = 30000, unpolished: ~3 s on an idle core, ~0.1 s
+# A two-point solve that takes seconds (3R, N = 60000, unpolished: ~6 s on an idle core, ~2 s
 # per Ipopt iteration, so it is still running when the stop arrives), started from the host; the
 # stop is sent once its streamed Ipopt progress shows it running, and the drain must let it
 # finish.
 step "stop (SIGTERM, grace ${grace} s) with a solve in flight"
-"$host_cli" solve --example c --nodes 30000 --no-polish --samples 11 --format json --deadline 60 \
+"$host_cli" solve --example c --nodes 60000 --no-polish --samples 11 --format json --deadline 60 \
   --progress on --server "$hostport" >"$work/inflight.json" 2>"$work/inflight.err" &
 inflight=$!
 for _ in $(seq 1 300); do
