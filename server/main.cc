@@ -122,10 +122,6 @@ int Run(int argc, char** argv) {
            {{"drain_s",
              std::chrono::duration<double>(std::chrono::steady_clock::now() - drain_start).count()},
             {"requests_served", std::int64_t{(*server)->service().requests_served()}}});
-  // Wait() returns once every call has finished, but the last frames of a drained stream (its
-  // final messages and status) may still sit in the transport. Closing the sockets at once can
-  // reset the connection before the client reads them, so give the transport a moment.
-  std::this_thread::sleep_for(std::chrono::milliseconds(250));
   server->reset();
   return 0;
 }
