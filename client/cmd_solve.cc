@@ -35,6 +35,7 @@ struct SolveFlags {
   std::string plot;
   bool print_request = false;
   std::string progress = "auto";
+  std::string method = "auto";
   CLI::App* app = nullptr;
 };
 
@@ -63,7 +64,8 @@ SummaryLines Summary(const v1::TwoPointSummary& s, const std::string& query,
   lines.push_back({"baseline energy", FormatNumber(s.baseline().energy(), 12) + " (" +
                                           Saved(s.energy(), s.baseline().energy()) + ")"});
   lines.push_back(
-      {"iterations", std::to_string(s.iterations()) + " Ipopt (" + s.ipopt_status() + ")" +
+      {"iterations", std::to_string(s.iterations()) + " " + s.solver() + " (" + s.ipopt_status() +
+                         ")" +
                          (s.polished() ? ", polish " + std::to_string(s.polish_iterations()) +
                                              (s.polish_succeeded() ? " (succeeded)" : " (failed)")
                                        : ", no polish")});
@@ -85,7 +87,8 @@ SummaryLines Summary(const v1::TwoPointSummary& s, const std::string& query,
   lines.push_back({"duration", FormatNumber(s.duration(), 10) + " s, " +
                                    std::to_string(s.sample_count()) + " samples"});
   const v1::TwoPointTimings& t = s.timings();
-  lines.push_back({"time", "solve " + FormatNumber(t.solve_seconds() * 1e3, 4) + " ms (Ipopt " +
+  lines.push_back({"time", "solve " + FormatNumber(t.solve_seconds() * 1e3, 4) + " ms (Newton " +
+                               FormatNumber(t.newton_seconds() * 1e3, 4) + ", Ipopt " +
                                FormatNumber(t.ipopt_seconds() * 1e3, 4) + ", polish " +
                                FormatNumber(t.polish_seconds() * 1e3, 4) + "), server " +
                                FormatNumber(t.server_seconds() * 1e3, 4) + " ms, client " +
@@ -237,6 +240,8 @@ int RunSolve(const SolveFlags& f) {
   if (f.no_polish) options->set_polish(false);
   if (app.count("--polish-tolerance")) options->set_polish_tolerance(f.polish_tolerance);
   if (f.no_wraparound) options->set_try_wraparound(false);
+  if (f.method == "ipopt") options->set_method(v1::SOLVER_METHOD_IPOPT);
+  if (f.method == "newton") options->set_method(v1::SOLVER_METHOD_NEWTON);
   f.sampling.Fill(app, request.mutable_sampling());
   if (app.count("--metric-speed")) {
     request.mutable_time_scaling()->set_metric_speed(f.metric_speed);
@@ -290,10 +295,17 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
   app->add_option("--via", flags->vias,
                   "Pin an interior node: NODE:q0,q1,... (NODE in 1..N-1, angles like --q0); "
                   "repeatable");
-  app->add_option("--tolerance", flags->tolerance, "Ipopt tolerance (scaled NLP error), > 0")
+  app->add_option("--tolerance", flags->tolerance,
+                  "Stationarity tolerance of the discrete solve, > 0 (Ipopt's scaled NLP error; "
+                  "for Newton the energy gradient's max-norm)")
       ->capture_default_str();
   app->add_option("--max-iterations", flags->max_iterations,
-                  "Ipopt iteration cap, >= 1; reaching it exits with code 5")
+                  "Iteration cap (Newton + Ipopt), >= 1; reaching it exits with code 5")
+      ->capture_default_str();
+  app->add_option("--method", flags->method,
+                  "Back end: auto (Newton on the block-tridiagonal Hessian, Ipopt from where a "
+                  "joint bound stops it), ipopt, newton")
+      ->check(CLI::IsMember({"auto", "ipopt", "newton"}))
       ->capture_default_str();
   app->add_flag("--no-polish", flags->no_polish,
                 "Skip the Newton-shooting polish (the answer is then the discrete solution, "
@@ -315,7 +327,7 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
                   "Samples per streamed message, 1..4096; 0 = server default")
       ->capture_default_str();
   app->add_option("--progress", flags->progress,
-                  "Ipopt progress line on stderr: auto (only when stderr is a terminal), on, off")
+                  "Solver progress line on stderr: auto (only when stderr is a terminal), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}))
       ->capture_default_str();
   app->add_option("--rows", flags->rows,

@@ -283,6 +283,21 @@ StatusOr<TwoPointOptions> TwoPointOptionsFromProto(const v1::SolveTwoPointReques
   if (o.has_polish()) options.polish = o.polish();
   if (o.has_polish_tolerance()) options.polish_tolerance = o.polish_tolerance();
   if (o.has_try_wraparound()) options.try_wraparound = o.try_wraparound();
+  switch (o.method()) {
+    case v1::SOLVER_METHOD_UNSPECIFIED:
+    case v1::SOLVER_METHOD_AUTO:
+      options.method = TwoPointMethod::kAuto;
+      break;
+    case v1::SOLVER_METHOD_IPOPT:
+      options.method = TwoPointMethod::kIpopt;
+      break;
+    case v1::SOLVER_METHOD_NEWTON:
+      options.method = TwoPointMethod::kNewton;
+      break;
+    default:
+      return InvalidArgumentError(
+          "options.method", fmt::format("unknown solver method {}", static_cast<int>(o.method())));
+  }
   Status status = options.Validate(robot.dof());
   if (!status.ok()) {
     return Status(status.code(), ProtoFieldPath("SolveTwoPoint", status.field()), status.message());
@@ -406,6 +421,7 @@ void TwoPointSummaryToProto(const TwoPointResult& result, v1::TwoPointSummary* o
   out->set_outcome(TwoPointOutcomeToProto(result.outcome));
   out->set_message(result.message);
   out->set_ipopt_status(result.ipopt_status_name);
+  out->set_solver(result.solver);
   out->set_iterations(result.iterations);
   out->set_length(result.length);
   out->set_energy(result.energy);
@@ -430,6 +446,7 @@ void TwoPointSummaryToProto(const TwoPointResult& result, v1::TwoPointSummary* o
   v1::TwoPointTimings* timings = out->mutable_timings();
   timings->set_setup_seconds(result.timings.setup_s);
   timings->set_ipopt_seconds(result.timings.ipopt_s);
+  timings->set_newton_seconds(result.timings.newton_s);
   timings->set_polish_seconds(result.timings.polish_s);
   timings->set_solve_seconds(result.timings.total_s);
 }

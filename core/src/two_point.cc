@@ -10,6 +10,7 @@
 #include "geodesic/two_point.h"
 #include "two_point_energy_internal.h"
 #include "two_point_ipopt_internal.h"
+#include "two_point_newton_internal.h"
 #include "two_point_polish_internal.h"
 
 namespace geodesic {
@@ -136,6 +137,63 @@ TwoPointResult SolveCandidate(const Metric& metric, const VectorXd& q0, const Ve
                     ? std::string()
                     : std::string("Ipopt stopped without converging: ") + run.status_name;
   };
+  // Newton first (when the metric has exact second derivatives); Ipopt takes over from its last
+  // iterate when a step reaches a bound or Newton cannot descend.
+  const bool newton = options.method != TwoPointMethod::kIpopt && metric.max_order() >= 2;
+  auto run_solver = [&](double tol) {
+    settings.first_iteration = r.iterations;
+    settings.continued = !r.solver.empty();
+    // Once a bound has stopped Newton, a rerun (to full tolerance) starts on that bound: Ipopt.
+    if (!newton || r.solver == "newton+ipopt") {
+      if (r.solver.empty()) r.solver = "ipopt";
+      run_ipopt(tol);
+      return;
+    }
+    internal::NewtonSettings ns;
+    ns.tol = tol;
+    ns.max_iterations = std::max(0, options.max_iterations - r.iterations);
+    ns.stop = options.stop;
+    ns.progress = &progress;
+    ns.first_iteration = r.iterations;
+    ns.continued = !r.solver.empty();
+    const internal::NewtonRun run = internal::SolveEnergyWithNewton(problem, ns);
+    r.timings.newton_s += run.seconds;
+    r.iterations += run.iterations;
+    r.nodes = run.nodes;
+    const bool hand_over = run.status == internal::NewtonStatus::kBlocked ||
+                           run.status == internal::NewtonStatus::kFailed;
+    if (hand_over && options.method == TwoPointMethod::kAuto) {
+      r.solver = "newton+ipopt";
+      problem.start = run.nodes;
+      settings.first_iteration = r.iterations;
+      settings.continued = true;
+      settings.max_iterations = std::max(1, options.max_iterations - r.iterations);
+      run_ipopt(tol);
+      return;
+    }
+    r.solver = "newton";
+    r.ipopt_status = 0;
+    r.ipopt_status_name = internal::NewtonStatusName(run.status);
+    r.constrained = false;
+    switch (run.status) {
+      case internal::NewtonStatus::kConverged:
+        r.outcome = TwoPointOutcome::kConverged;
+        break;
+      case internal::NewtonStatus::kIterationLimit:
+        r.outcome = TwoPointOutcome::kIterationLimit;
+        break;
+      case internal::NewtonStatus::kStopped:
+        r.outcome = OutcomeFromStop(run.stop_reason);
+        break;
+      case internal::NewtonStatus::kBlocked:
+      case internal::NewtonStatus::kFailed:
+        r.outcome = TwoPointOutcome::kNumericalFailure;
+        break;
+    }
+    r.message = r.outcome == TwoPointOutcome::kConverged
+                    ? std::string()
+                    : "Newton stopped without converging: " + run.message;
+  };
   r.nodes = problem.start;
   const bool all_fixed = options.vias.size() == static_cast<size_t>(options.nodes - 1);
   if (all_fixed) {
@@ -143,7 +201,7 @@ TwoPointResult SolveCandidate(const Metric& metric, const VectorXd& q0, const Ve
     r.outcome = TwoPointOutcome::kConverged;
     r.ipopt_status_name = "Not_Run_All_Nodes_Fixed";
   } else {
-    run_ipopt(settings.tol);
+    run_solver(settings.tol);
   }
 
   if (may_polish && r.outcome == TwoPointOutcome::kConverged && !r.constrained) {
@@ -182,8 +240,14 @@ TwoPointResult SolveCandidate(const Metric& metric, const VectorXd& q0, const Ve
       settings.tol > options.tolerance) {
     const std::string polish_message = r.message;
     problem.start = r.nodes;
-    run_ipopt(options.tolerance);
-    if (!polish_message.empty() && r.message.empty()) r.message = polish_message;
+    run_solver(options.tolerance);
+    if (r.message.empty() && r.constrained) {
+      r.message =
+          "a joint bound is active: the discrete solution is the answer (the polish "
+          "shoots unconstrained geodesics)";
+    } else if (r.message.empty()) {
+      r.message = polish_message;
+    }
   }
 
   if (r.polish_succeeded) {

@@ -1,5 +1,6 @@
 #include "two_point_energy_internal.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace geodesic::internal {
@@ -9,86 +10,82 @@ DiscreteEnergy::DiscreteEnergy(const Metric& metric, int segments)
       n_(metric.dim()),
       segments_(segments),
       h_(1.0 / segments),
-      evals_(static_cast<size_t>(segments)),
       hessian_(static_cast<size_t>(segments)) {
+  eval_.Resize(n_, std::min(2, metric.max_order()));
+  grad_.resize((segments_ + 1) * n_);
   mid_.resize(n_);
   d_.resize(n_);
   gd_.resize(n_);
   c_.resize(n_);
   a_.resize(n_, n_);
   dmat_.resize(n_, n_);
+  sym_.resize(n_, n_);
 }
 
 void DiscreteEnergy::SetNodes(const Eigen::Ref<const Eigen::VectorXd>& x) {
   x_ = x;
   evaluated_order_ = -1;
-  hessian_valid_ = false;
 }
 
 void DiscreteEnergy::Ensure(int order) {
   if (evaluated_order_ >= order) return;
+  if (order == 2) {
+    for (SegmentHessian& s : hessian_) {
+      if (s.aa.rows() != n_) s.aa.resize(n_, n_), s.bb.resize(n_, n_), s.ba.resize(n_, n_);
+    }
+  }
+  double energy = 0.0, length = 0.0;
+  if (order >= 1) grad_.setZero();
   for (int k = 0; k < segments_; ++k) {
     mid_ = 0.5 * (x_.segment(k * n_, n_) + x_.segment((k + 1) * n_, n_));
-    evals_[k].Resize(n_, order);
-    metric_.Evaluate(mid_, order, &evals_[k]);
+    d_ = x_.segment((k + 1) * n_, n_) - x_.segment(k * n_, n_);
+    metric_.Evaluate(mid_, order, &eval_);
+    gd_.noalias() = eval_.g * d_;
+    const double dgd = d_.dot(gd_);
+    energy += dgd;
+    length += std::sqrt(std::max(0.0, dgd));
+    if (order < 1) continue;
+    // ∂e/∂b = (g d)/h + c/(4h), ∂e/∂a = −(g d)/h + c/(4h), c_i = dᵀ ∂_i g d.
+    for (int i = 0; i < n_; ++i) c_[i] = d_.dot(eval_.dg[static_cast<size_t>(i)] * d_);
+    grad_.segment(k * n_, n_) += (-gd_ + 0.25 * c_) / h_;
+    grad_.segment((k + 1) * n_, n_) += (gd_ + 0.25 * c_) / h_;
+    if (order < 2) continue;
+    for (int j = 0; j < n_; ++j) a_.col(j).noalias() = eval_.dg[static_cast<size_t>(j)] * d_;
+    for (int i = 0; i < n_; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        dmat_(i, j) = d_.dot(eval_.d2g[static_cast<size_t>(i * n_ + j)] * d_);
+        dmat_(j, i) = dmat_(i, j);
+      }
+    }
+    SegmentHessian& s = hessian_[static_cast<size_t>(k)];
+    sym_ = 0.5 * (a_ + a_.transpose());
+    s.bb = (eval_.g + sym_ + 0.125 * dmat_) / h_;
+    s.aa = (eval_.g - sym_ + 0.125 * dmat_) / h_;
+    s.ba = (-eval_.g + 0.5 * (a_ - a_.transpose()) + 0.125 * dmat_) / h_;
   }
+  energy_ = 0.5 * energy / h_;
+  length_ = length;
   metric_evaluations_ += segments_;
   evaluated_order_ = order;
 }
 
 double DiscreteEnergy::Energy() {
   Ensure(0);
-  double sum = 0.0;
-  for (int k = 0; k < segments_; ++k) {
-    d_ = x_.segment((k + 1) * n_, n_) - x_.segment(k * n_, n_);
-    sum += d_.dot(evals_[k].g * d_);
-  }
-  return 0.5 * sum / h_;
+  return energy_;
 }
 
 double DiscreteEnergy::Length() {
   Ensure(0);
-  double sum = 0.0;
-  for (int k = 0; k < segments_; ++k) {
-    d_ = x_.segment((k + 1) * n_, n_) - x_.segment(k * n_, n_);
-    sum += std::sqrt(std::max(0.0, d_.dot(evals_[k].g * d_)));
-  }
-  return sum;
+  return length_;
 }
 
 void DiscreteEnergy::Gradient(Eigen::VectorXd* grad) {
   Ensure(1);
-  grad->setZero((segments_ + 1) * n_);
-  for (int k = 0; k < segments_; ++k) {
-    const MetricEval& e = evals_[k];
-    d_ = x_.segment((k + 1) * n_, n_) - x_.segment(k * n_, n_);
-    gd_.noalias() = e.g * d_;
-    for (int i = 0; i < n_; ++i) c_[i] = d_.dot(e.dg[i] * d_);
-    grad->segment(k * n_, n_) += (-gd_ + 0.25 * c_) / h_;
-    grad->segment((k + 1) * n_, n_) += (gd_ + 0.25 * c_) / h_;
-  }
+  *grad = grad_;
 }
 
 const std::vector<SegmentHessian>& DiscreteEnergy::Hessian() {
-  if (hessian_valid_) return hessian_;
   Ensure(2);
-  for (int k = 0; k < segments_; ++k) {
-    const MetricEval& e = evals_[k];
-    d_ = x_.segment((k + 1) * n_, n_) - x_.segment(k * n_, n_);
-    for (int j = 0; j < n_; ++j) a_.col(j).noalias() = e.dg[j] * d_;
-    for (int i = 0; i < n_; ++i) {
-      for (int j = 0; j <= i; ++j) {
-        dmat_(i, j) = d_.dot(e.d2g[i * n_ + j] * d_);
-        dmat_(j, i) = dmat_(i, j);
-      }
-    }
-    SegmentHessian& s = hessian_[k];
-    const Eigen::MatrixXd sym = 0.5 * (a_ + a_.transpose());
-    s.bb = (e.g + sym + 0.125 * dmat_) / h_;
-    s.aa = (e.g - sym + 0.125 * dmat_) / h_;
-    s.ba = (-e.g + 0.5 * (a_ - a_.transpose()) + 0.125 * dmat_) / h_;
-  }
-  hessian_valid_ = true;
   return hessian_;
 }
 

@@ -26,8 +26,10 @@ struct SegmentHessian {
   Eigen::MatrixXd aa, bb, ba;  ///< ∂²e/∂a∂a, ∂²e/∂b∂b, ∂²e/∂b∂a (rows b, columns a)
 };
 
-/// Evaluates the discrete energy of a node set. Holds per-segment metric evaluations so that
-/// f, ∇f and ∇²f at the same nodes share them. Not thread-safe (one per solve).
+/// Evaluates the discrete energy of a node set. One pass over the segments evaluates the metric
+/// at each midpoint once, to the highest order asked for so far, and accumulates the energy,
+/// length, gradient and (order 2) Hessian blocks from it; f, ∇f and ∇²f at the same nodes share
+/// that pass. Storage is allocated once, in the constructor. Not thread-safe (one per solve).
 class DiscreteEnergy {
  public:
   DiscreteEnergy(const Metric& metric, int segments);
@@ -37,6 +39,11 @@ class DiscreteEnergy {
 
   /// Sets the nodes (segments()+1 configurations, stacked: node k is x.segment(k*n, n)).
   void SetNodes(const Eigen::Ref<const Eigen::VectorXd>& x);
+
+  /// Runs the pass at this derivative order now (0: energy and length, 1: + gradient,
+  /// 2: + Hessian), so that a caller who will need all of them pays for one metric evaluation
+  /// per segment.
+  void Prefetch(int order) { Ensure(order); }
 
   double Energy();
   /// Discrete length Σ_k √(d_kᵀ g(m_k) d_k) (midpoint rule).
@@ -56,12 +63,13 @@ class DiscreteEnergy {
   int segments_;
   double h_;
   Eigen::VectorXd x_;
-  std::vector<MetricEval> evals_;
   int evaluated_order_ = -1;
+  double energy_ = 0.0, length_ = 0.0;
+  Eigen::VectorXd grad_;
   std::vector<SegmentHessian> hessian_;
-  bool hessian_valid_ = false;
+  MetricEval eval_;
   Eigen::VectorXd mid_, d_, gd_, c_;
-  Eigen::MatrixXd a_, dmat_;
+  Eigen::MatrixXd a_, dmat_, sym_;
   long metric_evaluations_ = 0;
 };
 

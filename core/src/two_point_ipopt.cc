@@ -258,8 +258,10 @@ class EnergyNlp : public Ipopt::TNLP {
                              Number inf_du, Number, Number, Number, Number, Number, Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     run_->iterations = iter;
-    if (s_->progress != nullptr && *s_->progress) {
-      (*s_->progress)(SolverProgress{iter, obj_value, inf_pr, inf_du});
+    // A continued run's first point is the last one already reported.
+    const bool reported = iter == 0 && s_->continued;
+    if (s_->progress != nullptr && *s_->progress && !reported) {
+      (*s_->progress)(SolverProgress{s_->first_iteration + iter, obj_value, inf_pr, inf_du});
     }
     if (s_->stop != nullptr) {
       run_->stop_reason = s_->stop->Check();

@@ -37,6 +37,10 @@ struct IpoptSettings {
   int max_iterations = 200;
   const StopSignal* stop = nullptr;
   const ProgressCallback* progress = nullptr;
+  /// Added to the iteration numbers Ipopt reports (progress, stop), when it continues another run.
+  int first_iteration = 0;
+  /// This run starts where another one stopped: its first point was reported already.
+  bool continued = false;
   /// Runs Ipopt's second-order derivative checker at the start point and captures its report.
   bool derivative_test = false;
 };

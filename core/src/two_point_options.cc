@@ -75,6 +75,18 @@ const char* TwoPointOutcomeName(TwoPointOutcome outcome) {
   return "UNKNOWN";
 }
 
+const char* TwoPointMethodName(TwoPointMethod method) {
+  switch (method) {
+    case TwoPointMethod::kAuto:
+      return "auto";
+    case TwoPointMethod::kIpopt:
+      return "ipopt";
+    case TwoPointMethod::kNewton:
+      return "newton";
+  }
+  return "unknown";
+}
+
 Status TimeScaling::Validate() const {
   const bool has_duration = duration != 0.0, has_speed = metric_speed != 0.0;
   if (has_duration == has_speed) {

@@ -137,7 +137,9 @@ ShotResult ShootGeodesic(const Metric& metric, const Eigen::VectorXd& q0, const 
   Dopri5Options opt;
   opt.rtol = rtol;
   opt.atol = rtol * 1e-2;
-  opt.max_steps = 100'000;
+  // A geodesic worth polishing takes tens to hundreds of steps over s in [0, 1]; a trial v0 that
+  // needs thousands runs into a near-singular region, and Newton gives up on it.
+  opt.max_steps = 5'000;
   opt.stop = stop;
   StepObserver observer;
   int next = 0;
@@ -179,6 +181,7 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
                               const Eigen::VectorXd& q1, const Eigen::VectorXd& v0_guess,
                               double tolerance, int segments, const StopSignal* stop) {
   constexpr int kMaxIterations = 12;
+  constexpr int kMaxSlowSteps = 3;
   constexpr double kLooseRtol = 1e-7;
   constexpr double kTightRtol = 1e-11;
   // Below this loose residual, its integration error matters: measure it tightly.
@@ -188,6 +191,7 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
   out.residual = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd jac;
   bool jac_fresh_enough = false;
+  int slow_steps = 0;
   double previous = std::numeric_limits<double>::infinity();
   Eigen::VectorXd v_previous = out.v0, step_previous;
   for (int it = 0;; ++it) {
@@ -231,6 +235,15 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
     const double norm = ok ? r.lpNorm<Eigen::Infinity>() : std::numeric_limits<double>::infinity();
     if (ok && norm < previous) {
       out.residual = norm;
+      // From a good guess Newton at least halves the residual per step. When it repeatedly does
+      // not, the guess is not in its basin (the discrete path hugs a bound the exact geodesic
+      // would cross, say): stop early instead of spending the iteration budget.
+      if (norm > 0.5 * previous && ++slow_steps >= kMaxSlowSteps) {
+        out.message = "Newton shooting is not converging (endpoint residual " +
+                      std::to_string(norm) + " after " + std::to_string(out.iterations) +
+                      " iterations)";
+        return out;
+      }
     } else if (it > 0 && step_previous.size() > 0 && step_previous.norm() > 1e-14) {
       // The last step made things worse (or left the metric's domain): halve it.
       step_previous *= 0.5;

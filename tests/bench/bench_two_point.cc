@@ -1,5 +1,6 @@
-// Two-point solver benchmarks: 2R kinetic for N = 16..512 (polished and unpolished), 3R combined
-// at N = 64. Counters: Ipopt and polish iterations, accuracy, and where the time goes.
+// Two-point solver benchmarks: 2R kinetic for N = 16..512 (polished and unpolished) and at large N,
+// 3R combined at N = 64, with the default back end (Newton) and with Ipopt only. Counters:
+// iterations, accuracy, and where the time goes.
 //
 // Besides the Google Benchmark mode, `bench_two_point --compare q0a q0b q1a q1b [reps]` solves one
 // 2R kinetic case and prints one JSON line (tests/compare_scipy.py uses it).
@@ -61,21 +62,23 @@ Problem Combined3R() {
   return p;
 }
 
-void Run(benchmark::State& state, const Problem& p, bool polish) {
+void Run(benchmark::State& state, const Problem& p, bool polish,
+         TwoPointMethod method = TwoPointMethod::kAuto) {
   TwoPointOptions options;
   options.nodes = static_cast<int>(state.range(0));
   options.polish = polish;
+  options.method = method;
   TwoPointResult r;
-  double ipopt = 0, metric = 0, polish_s = 0;
+  double newton = 0, ipopt = 0, polish_s = 0;
   for (auto _ : state) {
     r = *SolveTwoPoint(*p.metric, p.q0, p.q1, options);
+    newton += r.timings.newton_s;
     ipopt += r.timings.ipopt_s;
-    metric += r.timings.metric_s;
     polish_s += r.timings.polish_s;
     benchmark::DoNotOptimize(r.nodes.data());
   }
   const double n = static_cast<double>(state.iterations());
-  state.counters["ipopt_iters"] = r.iterations;
+  state.counters["iters"] = r.iterations;
   state.counters["polish_iters"] = r.polish_iterations;
   state.counters["polished"] = r.polish_succeeded;
   // Accuracy: error of v0 against the known answer, and the endpoint residual (polished) or
@@ -84,14 +87,25 @@ void Run(benchmark::State& state, const Problem& p, bool polish) {
                                             : std::numeric_limits<double>::quiet_NaN();
   state.counters["length"] = r.length;
   state.counters["residual"] = polish ? r.endpoint_residual : r.discretization_error;
+  state.counters["newton_ms"] = 1e3 * newton / n;
   state.counters["ipopt_ms"] = 1e3 * ipopt / n;
-  state.counters["metric_ms"] = 1e3 * metric / n;
   state.counters["polish_ms"] = 1e3 * polish_s / n;
 }
 
+// Default back end (Newton on the block-tridiagonal Hessian; no bound is active in these cases).
 void BM_Kinetic2R(benchmark::State& state) { Run(state, Kinetic2R(), true); }
 void BM_Kinetic2RUnpolished(benchmark::State& state) { Run(state, Kinetic2R(), false); }
 void BM_Combined3R(benchmark::State& state) { Run(state, Combined3R(), true); }
+// The same with Ipopt only, for comparison (and for problems where bounds are active).
+void BM_Kinetic2RIpopt(benchmark::State& state) {
+  Run(state, Kinetic2R(), true, TwoPointMethod::kIpopt);
+}
+void BM_Kinetic2RUnpolishedIpopt(benchmark::State& state) {
+  Run(state, Kinetic2R(), false, TwoPointMethod::kIpopt);
+}
+void BM_Combined3RIpopt(benchmark::State& state) {
+  Run(state, Combined3R(), true, TwoPointMethod::kIpopt);
+}
 
 BENCHMARK(BM_Kinetic2R)->RangeMultiplier(2)->Range(16, 512)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Kinetic2RUnpolished)
@@ -99,6 +113,11 @@ BENCHMARK(BM_Kinetic2RUnpolished)
     ->Range(16, 512)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Combined3R)->Arg(64)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kinetic2R)->Arg(4096)->Arg(32768)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Kinetic2RIpopt)->Arg(16)->Arg(64)->Arg(512)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kinetic2RUnpolishedIpopt)->Arg(64)->Arg(512)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Combined3RIpopt)->Arg(64)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Kinetic2RIpopt)->Arg(4096)->Arg(32768)->Unit(benchmark::kMillisecond);
 
 double ProcessCpuSeconds() {
   timespec ts{};
@@ -110,7 +129,8 @@ double ProcessCpuSeconds() {
 // warm-up; CPU time, so that a loaded machine distorts less) and the answer, as JSON.
 int Compare(int argc, char** argv) {
   if (argc < 6) {
-    std::fprintf(stderr, "usage: %s --compare q0a q0b q1a q1b [reps] [nodes]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s --compare q0a q0b q1a q1b [reps] [nodes] [auto|ipopt]\n",
+                 argv[0]);
     return 2;
   }
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
@@ -120,6 +140,7 @@ int Compare(int argc, char** argv) {
   const int reps = argc > 6 ? std::atoi(argv[6]) : 50;
   TwoPointOptions options;
   options.nodes = argc > 7 ? std::atoi(argv[7]) : 64;
+  if (argc > 8 && std::strcmp(argv[8], "ipopt") == 0) options.method = TwoPointMethod::kIpopt;
   std::vector<double> times;
   StatusOr<TwoPointResult> r = SolveTwoPoint(*metric, q0, q1, options);
   for (int i = 0; i < std::max(1, reps); ++i) {

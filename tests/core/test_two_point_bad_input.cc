@@ -138,17 +138,24 @@ TEST_F(TwoPointBadInput, BadSampling) {
               IsErrorWithField(StatusCode::kInvalidArgument, "result.nodes"));
 }
 
-// An iteration limit is an outcome, not an error, and never passes for a geodesic.
+// An iteration limit is an outcome, not an error, and never passes for a geodesic, whichever back
+// end hit it.
 TEST_F(TwoPointBadInput, IterationLimitIsFlagged) {
-  TwoPointOptions options;
-  options.max_iterations = 1;
-  options.polish = false;
-  const auto r = SolveTwoPoint(*metric_, q0_, Vec({2.5, -1.0}), options);
-  ASSERT_THAT(r, IsOk());
-  EXPECT_EQ(r->outcome, TwoPointOutcome::kIterationLimit);
-  EXPECT_EQ(r->ipopt_status_name, "Maximum_Iterations_Exceeded");
-  EXPECT_FALSE(r->polished);
-  EXPECT_FALSE(r->message.empty());
+  for (const auto& [method, status] :
+       {std::pair{TwoPointMethod::kIpopt, "Maximum_Iterations_Exceeded"},
+        std::pair{TwoPointMethod::kAuto, "Newton_Maximum_Iterations_Exceeded"}}) {
+    SCOPED_TRACE(TwoPointMethodName(method));
+    TwoPointOptions options;
+    options.max_iterations = 1;
+    options.polish = false;
+    options.method = method;
+    const auto r = SolveTwoPoint(*metric_, q0_, Vec({2.5, -1.0}), options);
+    ASSERT_THAT(r, IsOk());
+    EXPECT_EQ(r->outcome, TwoPointOutcome::kIterationLimit);
+    EXPECT_EQ(r->ipopt_status_name, status);
+    EXPECT_FALSE(r->polished);
+    EXPECT_FALSE(r->message.empty());
+  }
 }
 
 }  // namespace

@@ -45,11 +45,19 @@ std::vector<Case> Cases() {
   cases.push_back(limited);
   cases.push_back({combined, Vec({0.0, 0.0, 0.0}), Vec({0.5, 0.4, -0.3}), {}});
   cases.push_back({MakeSphereMetric(), Vec({1.0, 0.2}), Vec({2.0, 1.5}), {}});
+  // Every case through Ipopt alone as well: Newton needs no lock, Ipopt (MUMPS) does.
+  const size_t automatic = cases.size();
+  for (size_t i = 0; i < automatic; ++i) {
+    Case c = cases[i];
+    c.options.method = TwoPointMethod::kIpopt;
+    cases.push_back(c);
+  }
   return cases;
 }
 
 void ExpectIdentical(const TwoPointResult& a, const TwoPointResult& b) {
   EXPECT_EQ(a.outcome, b.outcome);
+  EXPECT_EQ(a.solver, b.solver);
   EXPECT_EQ(a.iterations, b.iterations);
   EXPECT_EQ(a.polish_succeeded, b.polish_succeeded);
   EXPECT_EQ(a.length, b.length);
@@ -69,7 +77,7 @@ TEST(TwoPointConcurrency, ConcurrentSolvesMatchSerialBitForBit) {
     ASSERT_THAT(r, IsOk());
     serial.push_back(std::move(r).value());
   }
-  constexpr int kThreads = 6, kRounds = 3;
+  constexpr int kThreads = 6, kRounds = 2;
   std::vector<std::vector<std::pair<size_t, TwoPointResult>>> got(kThreads);
   std::atomic<int> errors{0};
   {
@@ -104,23 +112,29 @@ TEST(TwoPointConcurrency, ConcurrentSolvesMatchSerialBitForBit) {
 
 TEST(TwoPointStop, CancelInProgressCallbackStopsAtThatIteration) {
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
-  StopSignal stop;
-  TwoPointOptions options;
-  options.stop = &stop;
-  options.tolerance = 1e-14;  // many iterations without the cancel
-  constexpr int kCancelAt = 2;
-  int last_seen = -1;
-  const auto r = SolveTwoPoint(*metric, Vec({0.0, 0.3}), Vec({2.8, -2.0}), options,
-                               [&](const SolverProgress& p) {
-                                 last_seen = p.iteration;
-                                 if (p.iteration == kCancelAt) stop.RequestCancel();
-                               });
-  ASSERT_THAT(r, IsOk());
-  EXPECT_EQ(r->outcome, TwoPointOutcome::kCancelled);
-  EXPECT_EQ(r->iterations, kCancelAt);
-  EXPECT_EQ(last_seen, kCancelAt);
-  EXPECT_FALSE(r->polished);
-  EXPECT_EQ(r->ipopt_status_name, "User_Requested_Stop");
+  for (const auto& [method, status] :
+       {std::pair{TwoPointMethod::kIpopt, "User_Requested_Stop"},
+        std::pair{TwoPointMethod::kAuto, "Newton_User_Requested_Stop"}}) {
+    SCOPED_TRACE(TwoPointMethodName(method));
+    StopSignal stop;
+    TwoPointOptions options;
+    options.stop = &stop;
+    options.method = method;
+    options.tolerance = 1e-14;  // many iterations without the cancel
+    constexpr int kCancelAt = 2;
+    int last_seen = -1;
+    const auto r = SolveTwoPoint(*metric, Vec({0.0, 0.3}), Vec({2.8, -2.0}), options,
+                                 [&](const SolverProgress& p) {
+                                   last_seen = p.iteration;
+                                   if (p.iteration == kCancelAt) stop.RequestCancel();
+                                 });
+    ASSERT_THAT(r, IsOk());
+    EXPECT_EQ(r->outcome, TwoPointOutcome::kCancelled);
+    EXPECT_EQ(r->iterations, kCancelAt);
+    EXPECT_EQ(last_seen, kCancelAt);
+    EXPECT_FALSE(r->polished);
+    EXPECT_EQ(r->ipopt_status_name, status);
+  }
 }
 
 TEST(TwoPointStop, PastDeadlineStopsBeforeTheFirstIteration) {
@@ -141,7 +155,7 @@ TEST(TwoPointStop, CancelFromAnotherThreadEndsAWrapAroundSearch) {
   StopSignal stop;
   TwoPointOptions options;
   options.stop = &stop;
-  options.nodes = 2000;  // slow enough to cancel mid-way
+  options.nodes = 20000;  // slow enough to cancel mid-way
   options.limits = JointLimits::Unbounded(3, true);
   std::thread canceller([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -264,6 +264,10 @@ std::vector<ErrorCase> Cases() {
           "ZeroTolerance", [](auto* r) { r->mutable_options()->set_tolerance(0); }, kInvalid,
           "options.tolerance"),
       TwoPoint(
+          "UnknownMethod",
+          [](auto* r) { r->mutable_options()->set_method(static_cast<v1::SolverMethod>(42)); },
+          kInvalid, "options.method"),
+      TwoPoint(
           "ZeroIterations", [](auto* r) { r->mutable_options()->set_max_iterations(0); }, kInvalid,
           "options.max_iterations"),
       TwoPoint(

@@ -22,7 +22,9 @@ double SecondsSince(Clock::time_point start) {
 // A request after a stopped one must succeed promptly: the worker and slot are free (and, for
 // a two-point follow-up, core's Ipopt lock too).
 void ExpectServerFree(TestServer& ts, bool two_point = true) {
-  ASSERT_TRUE(WaitForInFlight(*ts.server, 0, 2.0)) << "the stopped solve still holds its slot";
+  // Up to one iteration of the stopped solve may still run (~1 s for the largest Ipopt one here
+  // on a loaded machine).
+  ASSERT_TRUE(WaitForInFlight(*ts.server, 0, 5.0)) << "the stopped solve still holds its slot";
   const auto start = Clock::now();
   const grpc::Status status = two_point ? CallTwoPoint(ts.stub.get(), SmallTwoPoint(), 60).status
                                         : CallShoot(ts.stub.get(), PaperShoot('a'), 60).status;
@@ -74,21 +76,20 @@ TEST(Cancel, StopsAnEndlessShoot) {
   ExpectServerFree(ts);
 }
 
-// A two-point solve large enough to run for seconds, stopped by the deadline within one Ipopt
-// iteration.
-TEST(Deadline, StopsALongTwoPointSolve) {
-  // N = 30000: ~1 s per Ipopt iteration and several seconds in all on an idle core, so the
-  // 0.5 s deadline always falls inside the solve.
+// A two-point solve large enough to run for seconds, stopped by the deadline within one
+// iteration, through each back end.
+void ExpectDeadlineStopsTwoPoint(v1::SolverMethod method, int nodes) {
   ServiceLimits limits;
-  limits.max_nodes = 30000;
+  limits.max_nodes = nodes;
   TestServer ts(limits);
-  v1::SolveTwoPointRequest request = SmallTwoPoint(v1::METRIC_KIND_KINETIC, 30000);
+  v1::SolveTwoPointRequest request = SmallTwoPoint(v1::METRIC_KIND_KINETIC, nodes);
   request.mutable_robot()->set_builtin_name("planar3r");
   request.clear_q0();
   request.clear_q1();
   for (double q : {0.1, 0.2, 0.3}) request.add_q0(q);
   for (double q : {2.9, -2.5, 2.0}) request.add_q1(q);
   request.mutable_options()->set_tolerance(1e-14);
+  request.mutable_options()->set_method(method);
   request.set_report_progress(true);
   const auto start = Clock::now();
   const auto result = CallTwoPoint(ts.stub.get(), request, /*deadline_s=*/0.5);
@@ -97,6 +98,18 @@ TEST(Deadline, StopsALongTwoPointSolve) {
   for (const auto& m : result.messages) EXPECT_TRUE(m.has_progress());
   EXPECT_LT(SecondsSince(start), 3.0 * kSlowdown);
   ExpectServerFree(ts);
+}
+
+// Newton at N = 100000: ~0.15 s per iteration and ~1.5 s in all on an idle core.
+TEST(Deadline, StopsALongNewtonSolve) {
+  ExpectDeadlineStopsTwoPoint(v1::SOLVER_METHOD_AUTO, 100'000);
+}
+
+// Ipopt at N = 20000: ~0.7 s to the end of its first iteration (MUMPS analysis and
+// factorization) and ~1.5 s in all on an idle core. The deadline falls inside the first
+// iteration, which ends well within ExpectServerFree's wait even on a loaded machine.
+TEST(Deadline, StopsALongIpoptSolve) {
+  ExpectDeadlineStopsTwoPoint(v1::SOLVER_METHOD_IPOPT, 20'000);
 }
 
 TEST(ConcurrencyCap, RejectsBeyondTheCapAndRecovers) {

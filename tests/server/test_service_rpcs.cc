@@ -90,6 +90,31 @@ TEST(ShootRpc, StepSamplingEndsAtFinalTime) {
 
 // A two-point request streams progress (when asked), samples and a summary that agrees with
 // core's SolveTwoPoint; the samples run from q0 to the reached target over the duration.
+// The method option picks the back end; both reach the same geodesic, and the summary says which
+// ran and how long each took.
+TEST(TwoPointRpc, MethodSelectsTheBackEnd) {
+  TestServer ts;
+  v1::SolveTwoPointRequest request = SmallTwoPoint();
+  const auto automatic = CallTwoPoint(ts.stub.get(), request);
+  request.mutable_options()->set_method(v1::SOLVER_METHOD_IPOPT);
+  const auto ipopt = CallTwoPoint(ts.stub.get(), request);
+  ASSERT_TRUE(automatic.status.ok()) << automatic.status.error_message();
+  ASSERT_TRUE(ipopt.status.ok()) << ipopt.status.error_message();
+  const v1::TwoPointSummary& a = automatic.messages.back().summary();
+  const v1::TwoPointSummary& b = ipopt.messages.back().summary();
+  EXPECT_EQ(a.solver(), "newton");
+  EXPECT_EQ(a.ipopt_status(), "Newton_Converged");
+  EXPECT_GT(a.timings().newton_seconds(), 0.0);
+  EXPECT_EQ(a.timings().ipopt_seconds(), 0.0);
+  EXPECT_EQ(b.solver(), "ipopt");
+  EXPECT_EQ(b.ipopt_status(), "Solve_Succeeded");
+  EXPECT_GT(b.timings().ipopt_seconds(), 0.0);
+  EXPECT_EQ(b.timings().newton_seconds(), 0.0);
+  ASSERT_TRUE(a.polish_succeeded() && b.polish_succeeded());
+  EXPECT_NEAR(a.length(), b.length(), 1e-10 * b.length());
+  for (int i = 0; i < a.v0_size(); ++i) EXPECT_NEAR(a.v0(i), b.v0(i), 1e-9) << i;
+}
+
 TEST(TwoPointRpc, StreamMatchesCoreSolve) {
   TestServer ts;
   v1::SolveTwoPointRequest request = SmallTwoPoint();

@@ -23,6 +23,17 @@ struct ViaPoint {
   VectorXd q;
 };
 
+/// Which back end minimizes the discrete energy.
+enum class TwoPointMethod {
+  /// Newton's method on the block-tridiagonal Hessian while no joint bound blocks it (fast, no
+  /// lock), continued by Ipopt from its last iterate when a step reaches a bound or Newton fails.
+  /// Metrics without exact second derivatives (max_order() < 2) always use Ipopt.
+  kAuto,
+  kIpopt,   ///< Ipopt only (interior point; handles active bounds)
+  kNewton,  ///< Newton only; a blocked or failed Newton run is reported as it is
+};
+const char* TwoPointMethodName(TwoPointMethod method);
+
 struct TwoPointOptions {
   int nodes = 64;  ///< N: number of segments; nodes q_0..q_N. 2 <= N <= kMaxNodes
   static constexpr int kMaxNodes = 100'000;
@@ -31,11 +42,14 @@ struct TwoPointOptions {
   std::vector<ViaPoint> vias;
   /// Optional initial guess: nodes+1 configurations (first and last must equal q0, q1).
   std::vector<VectorXd> initial_guess;
-  double tolerance = 1e-10;         ///< Ipopt tol (scaled NLP error)
-  int max_iterations = 200;         ///< Ipopt max_iter
+  /// Stationarity tolerance: Ipopt's tol (scaled NLP error), for Newton the gradient max-norm
+  /// (the same quantity when no bound is active).
+  double tolerance = 1e-10;
+  int max_iterations = 200;         ///< iteration cap (Newton and Ipopt iterations together)
   bool polish = true;               ///< Newton shooting refinement when no bound is active
   double polish_tolerance = 1e-10;  ///< endpoint residual target for the polish
   bool try_wraparound = true;       ///< consider q1 + 2πk for periodic joints
+  TwoPointMethod method = TwoPointMethod::kAuto;
   const StopSignal* stop = nullptr;
 
   Status Validate(int n) const;  ///< names "options.nodes", "options.vias[2].node", ...
@@ -51,7 +65,8 @@ enum class TwoPointOutcome {
 };
 const char* TwoPointOutcomeName(TwoPointOutcome outcome);
 
-/// One Ipopt iteration, for progress reporting.
+/// One Newton or Ipopt iteration, for progress reporting (Newton: inf_pr = 0, inf_du = the
+/// gradient max-norm).
 struct SolverProgress {
   int iteration = 0;
   double objective = 0.0;
@@ -60,24 +75,30 @@ struct SolverProgress {
 };
 using ProgressCallback = std::function<void(const SolverProgress&)>;
 
-/// Wall-clock seconds. ipopt_s covers OptimizeTNLP (it includes metric_s, the time spent in the
-/// energy/gradient/Hessian callbacks, and excludes ipopt_wait_s, the time waiting for the
-/// process-wide Ipopt lock). All but total_s are those of the chosen wrap-around candidate;
-/// total_s is the whole call (every candidate, the error estimate and the baseline).
+/// Wall-clock seconds. newton_s is the Newton back end (metric evaluations included); ipopt_s
+/// covers OptimizeTNLP (it includes metric_s, the time spent in the energy/gradient/Hessian
+/// callbacks, and excludes ipopt_wait_s, the time waiting for the process-wide Ipopt lock). All but
+/// total_s are those of the chosen wrap-around candidate; total_s is the whole call (every
+/// candidate, the error estimate and the baseline).
 struct TwoPointTimings {
-  double setup_s = 0.0, ipopt_s = 0.0, polish_s = 0.0, total_s = 0.0;
+  double setup_s = 0.0, newton_s = 0.0, ipopt_s = 0.0, polish_s = 0.0, total_s = 0.0;
   double ipopt_wait_s = 0.0, metric_s = 0.0;
 };
 
 struct TwoPointResult {
   TwoPointOutcome outcome = TwoPointOutcome::kNumericalFailure;
   std::string message;
-  int ipopt_status = 0;           ///< Ipopt::ApplicationReturnStatus value
-  std::string ipopt_status_name;  ///< e.g. "Solve_Succeeded"
-  int iterations = 0;             ///< Ipopt iterations
-  std::vector<VectorXd> nodes;    ///< q_0 .. q_N of the discrete solution (after polish: resampled)
-  VectorXd q1_target;             ///< the target actually reached (q1 + 2πk after wrap-around)
-  std::vector<int> wrap;          ///< k per joint (0 when not wrapped)
+  /// The back end(s) that produced the discrete solution: "newton", "ipopt", or "newton+ipopt"
+  /// (Newton until a step reached a bound, then Ipopt from there).
+  std::string solver;
+  int ipopt_status = 0;  ///< Ipopt::ApplicationReturnStatus value (0 when Ipopt did not run)
+  /// Status of the last back end: Ipopt's (e.g. "Solve_Succeeded") or Newton's
+  /// (e.g. "Newton_Converged").
+  std::string ipopt_status_name;
+  int iterations = 0;           ///< Newton plus Ipopt iterations
+  std::vector<VectorXd> nodes;  ///< q_0 .. q_N of the discrete solution (after polish: resampled)
+  VectorXd q1_target;           ///< the target actually reached (q1 + 2πk after wrap-around)
+  std::vector<int> wrap;        ///< k per joint (0 when not wrapped)
   double length = std::numeric_limits<double>::quiet_NaN();  ///< ∫ √(q'ᵀ g q') ds
   double energy = std::numeric_limits<double>::quiet_NaN();  ///< ½ ∫ q'ᵀ g q' ds, s in [0,1]
   /// max-norm of q(1; v0) − q1_target by shooting, from the polish; NaN when it did not run.
