@@ -186,12 +186,17 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
   constexpr double kTightRtol = 1e-11;
   // Below this loose residual, its integration error matters: measure it tightly.
   constexpr double kVerifyBelow = 1e-6;
+  // Below this residual the Jacobian at the current v0 is within ~this (relative) of the one at
+  // the answer, so Newton with it contracts by about that factor per step: keep it, and measure
+  // the residual with the tight shot alone. A step that contracts less refreshes it.
+  constexpr double kReuseJacobianBelow = 1e-2;
   PolishResult out;
   out.v0 = v0_guess;
   out.residual = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd jac;
   bool jac_fresh_enough = false;
   int slow_steps = 0;
+  double previous_norm = std::numeric_limits<double>::infinity();
   double previous = std::numeric_limits<double>::infinity();
   Eigen::VectorXd v_previous = out.v0, step_previous;
   for (int it = 0;; ++it) {
@@ -238,7 +243,7 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
       // From a good guess Newton at least halves the residual per step. When it repeatedly does
       // not, the guess is not in its basin (the discrete path hugs a bound the exact geodesic
       // would cross, say): stop early instead of spending the iteration budget.
-      if (norm > 0.5 * previous && ++slow_steps >= kMaxSlowSteps) {
+      if (norm > 0.5 * previous && !jac_fresh_enough && ++slow_steps >= kMaxSlowSteps) {
         out.message = "Newton shooting is not converging (endpoint residual " +
                       std::to_string(norm) + " after " + std::to_string(out.iterations) +
                       " iterations)";
@@ -274,8 +279,11 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
     v_previous = out.v0;
     step_previous = step;
     out.v0 += step;
-    // Near the answer the Jacobian changes by far less than it could matter: keep it.
-    jac_fresh_enough = norm < kVerifyBelow;
+    // Near the answer the Jacobian changes by far less than it could matter: keep it, as long as
+    // the last step contracted the residual well.
+    const bool contracted = norm <= 1e-2 * previous_norm;
+    previous_norm = norm;
+    jac_fresh_enough = norm < kReuseJacobianBelow && contracted;
   }
 }
 
