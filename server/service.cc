@@ -75,7 +75,8 @@ grpc::Status UnimplementedUrdf() {
                       "use robot.builtin_name or robot.planar");
 }
 
-// Stops a solve when the client cancels (polled on every integrator step / Ipopt iteration),
+// Stops a solve when the client cancels (ServerContext::IsCancelled, polled at most once per
+// millisecond from the integrator steps and solver iterations: one poll costs up to ~100 µs),
 // at the client's deadline, or at the server's own solve time cap, whichever comes first.
 struct StopPolicy {
   StopSignal signal;
@@ -136,6 +137,7 @@ bool WriteSampleBatches(const std::vector<Sample>& samples, int batch_size,
     const size_t end = std::min(samples.size(), first + batch);
     out->mutable_samples()->Reserve(static_cast<int>(end - first));
     for (size_t i = first; i < end; ++i) SampleToProto(samples[i], out->add_samples());
+    // (No buffer_hint here: combined with WriteLast below it hangs the stream in gRPC 1.51.)
     if (!writer->Write(response)) return false;
   }
   return true;
@@ -221,7 +223,8 @@ grpc::Status GeodesicServiceImpl::Shoot(grpc::ServerContext* context,
   v1::ShootResponse response;
   ShootSummaryToProto(*result, response.mutable_summary());
   response.mutable_summary()->set_server_seconds(log.ElapsedSeconds());
-  if (!writer->Write(response)) return Finish(&log, ClientGone());
+  // The last message goes out together with the OK status (one transport operation).
+  writer->WriteLast(response, grpc::WriteOptions());
   return Finish(&log, grpc::Status::OK);
 }
 
@@ -330,7 +333,7 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
   log.Set("samples", static_cast<std::int64_t>(samples.size()));
   if (!WriteSampleBatches(samples, *batch, writer)) return Finish(&log, ClientGone());
   summary->mutable_timings()->set_server_seconds(log.ElapsedSeconds());
-  if (!writer->Write(response)) return Finish(&log, ClientGone());
+  writer->WriteLast(response, grpc::WriteOptions());
   return Finish(&log, grpc::Status::OK);
 }
 

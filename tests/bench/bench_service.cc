@@ -174,7 +174,26 @@ void BM_ServiceTwoPoint(benchmark::State& state) {
   if (state.thread_index() == 0) latencies.Report(state);
 }
 
+// The transport floor: the cheapest RPC (a unary ListRobots, no numerics) over the same channel.
+// Whatever a streamed request costs above core, at least this much is gRPC itself.
+void BM_ServiceListRobots(benchmark::State& state) {
+  static Latencies latencies;
+  if (state.thread_index() == 0) latencies.Start();
+  auto stub = v1::GeodesicService::NewStub(Channel());
+  v1::ListRobotsResponse response;
+  for (auto _ : state) {
+    const auto start = Clock::now();
+    grpc::ClientContext context;
+    const grpc::Status status = stub->ListRobots(&context, v1::ListRobotsRequest(), &response);
+    latencies.Add(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    if (!status.ok() || response.robots_size() == 0) state.SkipWithError("request failed");
+  }
+  SetRate(state);
+  if (state.thread_index() == 0) latencies.Report(state);
+}
+
 BENCHMARK(BM_CoreTwoPoint)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_ServiceListRobots)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_ServiceTwoPoint)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

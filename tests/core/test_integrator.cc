@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -274,6 +275,33 @@ TEST(Dopri5, StepLimitAndBadInput) {
   EXPECT_NE(r.status, Dopri5Status::kCompleted);
   EXPECT_TRUE(r.y.allFinite());
   EXPECT_LE(r.t_reached, 0.5);
+}
+
+// An expensive poll (grpc's IsCancelled) is rate-limited: called at most once per interval however
+// often Check() runs, and a positive answer sticks.
+TEST(StopSignal, PollIsRateLimitedAndLatches) {
+  StopSignal signal;
+  int polls = 0;
+  bool cancel = false;
+  signal.set_cancel_poll(
+      [&] {
+        ++polls;
+        return cancel;
+      },
+      std::chrono::milliseconds(20));
+  const auto start = StopSignal::Clock::now();
+  while (StopSignal::Clock::now() - start < std::chrono::milliseconds(100)) {
+    EXPECT_EQ(signal.Check(), StopReason::kNone);
+  }
+  EXPECT_GE(polls, 1);
+  EXPECT_LE(polls, 5);  // 100 ms / 20 ms
+  cancel = true;
+  std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  EXPECT_EQ(signal.Check(), StopReason::kCancelled);
+  cancel = false;
+  const int seen = polls;
+  EXPECT_EQ(signal.Check(), StopReason::kCancelled);
+  EXPECT_EQ(polls, seen);
 }
 
 }  // namespace
