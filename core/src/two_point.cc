@@ -18,8 +18,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-// Ipopt tolerance before a polish (see SolveCandidate).
+// Stationarity tolerance before a polish (see SolveCandidate), at N <= kPrePolishNodes. The
+// energy gradient at a node is h times the residual of the discrete geodesic equation there, so
+// beyond that N the tolerance shrinks like 1/N: otherwise a fine discretization would stop at
+// its (straight-line) start and hand the polish a poor guess.
 constexpr double kPrePolishTolerance = 1e-4;
+constexpr int kPrePolishNodes = 64;
 
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -115,7 +119,9 @@ TwoPointResult SolveCandidate(const Metric& metric, const VectorXd& q0, const Ve
   // discretization error (the polish finishes the job): Ipopt stops earlier. If the polish turns
   // out impossible (active bound) or fails, Ipopt is rerun from there to the full tolerance.
   const bool may_polish = options.polish && options.vias.empty();
-  settings.tol = may_polish ? std::max(options.tolerance, kPrePolishTolerance) : options.tolerance;
+  const double pre_polish_tolerance =
+      kPrePolishTolerance * std::min(1.0, static_cast<double>(kPrePolishNodes) / options.nodes);
+  settings.tol = may_polish ? std::max(options.tolerance, pre_polish_tolerance) : options.tolerance;
   settings.max_iterations = options.max_iterations;
   settings.stop = options.stop;
   settings.progress = &progress;

@@ -6,11 +6,7 @@
 namespace geodesic::internal {
 
 DiscreteEnergy::DiscreteEnergy(const Metric& metric, int segments)
-    : metric_(metric),
-      n_(metric.dim()),
-      segments_(segments),
-      h_(1.0 / segments),
-      hessian_(static_cast<size_t>(segments)) {
+    : metric_(metric), n_(metric.dim()), segments_(segments), h_(1.0 / segments) {
   eval_.Resize(n_, std::min(2, metric.max_order()));
   grad_.resize((segments_ + 1) * n_);
   mid_.resize(n_);
@@ -29,9 +25,15 @@ void DiscreteEnergy::SetNodes(const Eigen::Ref<const Eigen::VectorXd>& x) {
 
 void DiscreteEnergy::Ensure(int order) {
   if (evaluated_order_ >= order) return;
-  if (order == 2) {
-    for (SegmentHessian& s : hessian_) {
-      if (s.aa.rows() != n_) s.aa.resize(n_, n_), s.bb.resize(n_, n_), s.ba.resize(n_, n_);
+  if (order == 2 && hessian_.empty()) {
+    const size_t block = static_cast<size_t>(n_) * n_;
+    hessian_storage_.resize(3 * block * segments_);
+    hessian_.reserve(segments_);
+    for (size_t k = 0; k < static_cast<size_t>(segments_); ++k) {
+      double* p = hessian_storage_.data() + 3 * block * k;
+      hessian_.push_back({SegmentHessian::Block(p, n_, n_),
+                          SegmentHessian::Block(p + block, n_, n_),
+                          SegmentHessian::Block(p + 2 * block, n_, n_)});
     }
   }
   double energy = 0.0, length = 0.0;

@@ -22,8 +22,10 @@
 namespace geodesic::internal {
 
 /// Per-segment second derivatives of the energy, the blocks of the block-tridiagonal Hessian.
+/// Views into one contiguous buffer owned by DiscreteEnergy (no allocation per segment).
 struct SegmentHessian {
-  Eigen::MatrixXd aa, bb, ba;  ///< ∂²e/∂a∂a, ∂²e/∂b∂b, ∂²e/∂b∂a (rows b, columns a)
+  using Block = Eigen::Map<Eigen::MatrixXd>;
+  Block aa, bb, ba;  ///< ∂²e/∂a∂a, ∂²e/∂b∂b, ∂²e/∂b∂a (rows b, columns a)
 };
 
 /// Evaluates the discrete energy of a node set. One pass over the segments evaluates the metric
@@ -66,6 +68,7 @@ class DiscreteEnergy {
   int evaluated_order_ = -1;
   double energy_ = 0.0, length_ = 0.0;
   Eigen::VectorXd grad_;
+  std::vector<double> hessian_storage_;  ///< 3 n×n blocks per segment, allocated on first use
   std::vector<SegmentHessian> hessian_;
   MetricEval eval_;
   Eigen::VectorXd mid_, d_, gd_, c_;

@@ -238,13 +238,13 @@ class EnergyNlp : public Ipopt::TNLP {
     const std::vector<SegmentHessian>& h = energy_->Hessian();
     for (int k = 0; k < interior_; ++k) {
       // Interior node k+1 is the end b of segment k and the start a of segment k+1.
-      const Eigen::MatrixXd& bb = h[static_cast<size_t>(k)].bb;
-      const Eigen::MatrixXd& aa = h[static_cast<size_t>(k + 1)].aa;
+      const auto& bb = h[static_cast<size_t>(k)].bb;
+      const auto& aa = h[static_cast<size_t>(k + 1)].aa;
       for (int i = 0; i < n_; ++i) {
         for (int j = 0; j <= i; ++j, ++e) values[e] = obj_factor * (bb(i, j) + aa(i, j));
       }
       if (k + 1 < interior_) {
-        const Eigen::MatrixXd& ba = h[static_cast<size_t>(k + 1)].ba;
+        const auto& ba = h[static_cast<size_t>(k + 1)].ba;
         for (int i = 0; i < n_; ++i) {
           for (int j = 0; j < n_; ++j, ++e) values[e] = obj_factor * ba(i, j);
         }
