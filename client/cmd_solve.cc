@@ -272,8 +272,9 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
   auto flags = std::make_shared<SolveFlags>();
   CLI::App* app = parent->add_subcommand(
       "solve",
-      "Two-point geodesic: the shortest path from q0 to q1 under the metric (Ipopt on the "
-      "discretized curve energy, then Newton-shooting polish), time-scaled and sampled. "
+      "Two-point geodesic: the shortest path from q0 to q1 under the metric (the discretized "
+      "curve energy minimized by Newton, or Ipopt where a joint bound is active, then "
+      "Newton-shooting polish), time-scaled and sampled. "
       "Example: geodesic solve --example a --plot fig.svg");
   flags->app = app;
   AddConnectionOptions(app, &flags->connection, true, true);
