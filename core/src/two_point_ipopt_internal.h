@@ -32,15 +32,19 @@ struct EnergyProblem {
   std::vector<Eigen::VectorXd> start;
 };
 
-struct IpoptSettings {
-  double tol = 1e-10;
+/// What both back ends (Ipopt here, Newton in two_point_newton_internal.h) are told.
+struct EnergySolverSettings {
+  double tol = 1e-10;  ///< stationarity: the gradient max-norm when no bound is active
   int max_iterations = 200;
   const StopSignal* stop = nullptr;
   const ProgressCallback* progress = nullptr;
-  /// Added to the iteration numbers Ipopt reports (progress, stop), when it continues another run.
+  /// Added to the iteration numbers reported (progress), when this run continues another one.
   int first_iteration = 0;
   /// This run starts where another one stopped: its first point was reported already.
   bool continued = false;
+};
+
+struct IpoptSettings : EnergySolverSettings {
   /// Runs Ipopt's second-order derivative checker at the start point and captures its report.
   bool derivative_test = false;
 };

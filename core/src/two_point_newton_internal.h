@@ -30,16 +30,7 @@
 
 namespace geodesic::internal {
 
-struct NewtonSettings {
-  double tol = 1e-10;
-  int max_iterations = 200;
-  const StopSignal* stop = nullptr;
-  const ProgressCallback* progress = nullptr;
-  /// Added to the iteration numbers reported (progress), when this run continues another one.
-  int first_iteration = 0;
-  /// This run starts where another one stopped: its first point was reported already.
-  bool continued = false;
-};
+using NewtonSettings = EnergySolverSettings;
 
 enum class NewtonStatus {
   kConverged,

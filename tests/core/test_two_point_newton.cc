@@ -47,6 +47,18 @@ TwoPointOptions Unpolished(TwoPointMethod method, int nodes) {
   return o;
 }
 
+// Moving the 2R shoulder from 0 to 2.5 at elbow 0.8 swings the elbow out of [0.6, 1.0] unless the
+// bound stops it: the bound becomes active.
+TwoPointOptions ElbowLimited() {
+  JointLimits limits = JointLimits::Unbounded(2, false);
+  limits.lower[1] = 0.6;
+  limits.upper[1] = 1.0;
+  TwoPointOptions o;
+  o.nodes = 24;
+  o.limits = limits;
+  return o;
+}
+
 double MaxNodeDistance(const std::vector<VectorXd>& a, const std::vector<VectorXd>& b) {
   double d = 0.0;
   for (size_t k = 0; k < a.size(); ++k) d = std::max(d, (a[k] - b[k]).lpNorm<Eigen::Infinity>());
@@ -124,12 +136,7 @@ TEST(TwoPointNewton, ViasAgreeWithIpopt) {
 TEST(TwoPointNewton, ActiveBoundHandsOverToIpopt) {
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
   const VectorXd q0 = Vec({0.0, 0.8}), q1 = Vec({2.5, 0.8});
-  JointLimits limits = JointLimits::Unbounded(2, false);
-  limits.lower[1] = 0.6;
-  limits.upper[1] = 1.0;
-  TwoPointOptions o;
-  o.nodes = 24;
-  o.limits = limits;
+  TwoPointOptions o = ElbowLimited();
   const auto autos = SolveTwoPoint(*metric, q0, q1, o);
   o.method = TwoPointMethod::kIpopt;
   const auto ipopt = SolveTwoPoint(*metric, q0, q1, o);
@@ -156,12 +163,7 @@ TEST(TwoPointNewton, ActiveBoundHandsOverToIpopt) {
 // Progress numbering continues across the hand-over, so a stream never repeats an iteration.
 TEST(TwoPointNewton, ProgressIterationsIncreaseAcrossTheHandOver) {
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
-  JointLimits limits = JointLimits::Unbounded(2, false);
-  limits.lower[1] = 0.6;
-  limits.upper[1] = 1.0;
-  TwoPointOptions o;
-  o.nodes = 24;
-  o.limits = limits;
+  const TwoPointOptions o = ElbowLimited();
   std::vector<int> seen;
   const auto r = SolveTwoPoint(*metric, Vec({0.0, 0.8}), Vec({2.5, 0.8}), o,
                                [&](const SolverProgress& p) { seen.push_back(p.iteration); });
