@@ -1,6 +1,8 @@
-// Service overhead: small two-point requests (2R kinetic, N = 32, 101 samples) through the gRPC
-// server over loopback TCP at concurrency 1, 2 and 8, against the same work called directly in
-// core (SolveTwoPoint + SampleTwoPoint + end-effector positions) in the same run.
+// Service overhead: small two-point requests (2R kinetic, N = 32, 101 samples; argument 0) through
+// the gRPC server over loopback TCP at concurrency 1, 2 and 8, against the same work called
+// directly in core (SolveTwoPoint + SampleTwoPoint + end-effector positions) in the same run;
+// the same for a larger solve (3R combined, N = 64; argument 1) at concurrency 1; and the
+// transport floor, a unary ListRobots.
 //
 //   ninja -C build-server bench_service
 //   build-server/tests/bench/bench_service 2>/dev/null    # the server logs one line per request
@@ -8,9 +10,8 @@
 // Counters: rps (requests per second, all threads), p50_ms / p99_ms (per-request latency over
 // all threads), cpu_ms (CPU time of the whole process per request: client + server + core);
 // for the service also server_ms / solve_ms (means of the summaries' server_seconds, the whole
-// handler, and solve_seconds, core's SolveTwoPoint inside it). Note:
-// core serializes Ipopt solves process-wide (Ipopt 3.11 + MUMPS are not thread-safe), so
-// concurrency raises throughput only by overlapping the non-Ipopt parts.
+// handler, and solve_seconds, core's SolveTwoPoint inside it). These requests bind no joint
+// limit, so core solves them with Newton and no process-wide lock.
 
 #include <time.h>
 
@@ -35,25 +36,44 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const VectorXd& Q0() {
-  static const VectorXd q =
-      (VectorXd(2) << std::numbers::pi / 6, 2 * std::numbers::pi / 3).finished();
-  return q;
-}
-const VectorXd& Q1() {
-  static const VectorXd q = (VectorXd(2) << std::numbers::pi / 2, std::numbers::pi / 4).finished();
-  return q;
-}
-constexpr int kNodes = 32;
+// The benchmark's requests, by state.range(0): 0 is the small 2R request the overhead target is
+// about; 1 is a larger solve (3R combined, c = d = 1, N = 64), to show that the overhead is a
+// fixed cost per request rather than a share of the work.
+struct Case {
+  RobotPtr robot;
+  const char* builtin_name;
+  MetricSpec spec;
+  VectorXd q0, q1;
+  int nodes;
+};
 constexpr int kSamples = 101;
 
-v1::SolveTwoPointRequest Request() {
+const Case& GetCase(int64_t index) {
+  static const Case cases[] = {
+      {PaperPlanar2R(),
+       "planar2r",
+       {MetricKind::kKinetic},
+       (VectorXd(2) << std::numbers::pi / 6, 2 * std::numbers::pi / 3).finished(),
+       (VectorXd(2) << std::numbers::pi / 2, std::numbers::pi / 4).finished(),
+       32},
+      {PaperPlanar3R(),
+       "planar3r",
+       {MetricKind::kCombined, 1.0, 1.0},
+       VectorXd::Zero(3),
+       (VectorXd(3) << 0.5, 0.4, -0.3).finished(),
+       64},
+  };
+  return cases[index];
+}
+
+v1::SolveTwoPointRequest Request(const Case& c) {
   v1::SolveTwoPointRequest r;
-  r.mutable_robot()->set_builtin_name("planar2r");
-  r.mutable_metric()->set_kind(v1::METRIC_KIND_KINETIC);
-  r.mutable_q0()->Add(Q0().data(), Q0().data() + 2);
-  r.mutable_q1()->Add(Q1().data(), Q1().data() + 2);
-  r.set_nodes(kNodes);
+  r.mutable_robot()->set_builtin_name(c.builtin_name);
+  r.mutable_metric()->set_kind(c.spec.kind == MetricKind::kKinetic ? v1::METRIC_KIND_KINETIC
+                                                                   : v1::METRIC_KIND_COMBINED);
+  r.mutable_q0()->Add(c.q0.data(), c.q0.data() + c.q0.size());
+  r.mutable_q1()->Add(c.q1.data(), c.q1.data() + c.q1.size());
+  r.set_nodes(c.nodes);
   r.mutable_sampling()->set_count(kSamples);
   return r;
 }
@@ -103,16 +123,17 @@ void SetRate(benchmark::State& state) {
 void BM_CoreTwoPoint(benchmark::State& state) {
   static Latencies latencies;
   if (state.thread_index() == 0) latencies.Start();
-  const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
+  const Case& c = GetCase(state.range(0));
+  const MetricPtr metric = *MakeRobotMetric(c.robot, c.spec);
   TwoPointOptions options;
-  options.nodes = kNodes;
-  options.limits = PaperPlanar2R()->limits();
+  options.nodes = c.nodes;
+  options.limits = c.robot->limits();
   for (auto _ : state) {
     const auto start = Clock::now();
-    auto result = SolveTwoPoint(*metric, Q0(), Q1(), options);
+    auto result = SolveTwoPoint(*metric, c.q0, c.q1, options);
     auto samples =
-        SampleTwoPoint(*metric, *result, Q0(), TimeScaling{1.0, 0.0}, Sampling::Count(kSamples));
-    AttachEndEffector(*PaperPlanar2R(), &*samples);
+        SampleTwoPoint(*metric, *result, c.q0, TimeScaling{1.0, 0.0}, Sampling::Count(kSamples));
+    AttachEndEffector(*c.robot, &*samples);
     benchmark::DoNotOptimize(samples->back().q[0]);
     latencies.Add(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
     if (result->outcome != TwoPointOutcome::kConverged) state.SkipWithError("not converged");
@@ -143,7 +164,7 @@ void BM_ServiceTwoPoint(benchmark::State& state) {
   static Latencies latencies;
   if (state.thread_index() == 0) latencies.Start();
   auto stub = v1::GeodesicService::NewStub(Channel());
-  const v1::SolveTwoPointRequest request = Request();
+  const v1::SolveTwoPointRequest request = Request(GetCase(state.range(0)));
   v1::SolveTwoPointResponse response;
   double server_ms = 0, solve_ms = 0;  // as reported in the summaries' timings
   for (auto _ : state) {
@@ -192,16 +213,25 @@ void BM_ServiceListRobots(benchmark::State& state) {
   if (state.thread_index() == 0) latencies.Report(state);
 }
 
-BENCHMARK(BM_CoreTwoPoint)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_CoreTwoPoint)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_ServiceListRobots)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_ServiceTwoPoint)
+    ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0)
     ->Threads(1)
     ->Threads(2)
     ->Threads(8);
-BENCHMARK(BM_CoreTwoPoint)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0)->Threads(2);
+BENCHMARK(BM_CoreTwoPoint)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0)
+    ->Threads(2);
+// The larger solve, concurrency 1.
+BENCHMARK(BM_CoreTwoPoint)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_ServiceTwoPoint)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 }  // namespace
 }  // namespace geodesic::server
