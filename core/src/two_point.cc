@@ -196,8 +196,9 @@ TwoPointResult SolveCandidate(const Metric& metric, const VectorXd& q0, const Ve
         r.outcome = TwoPointOutcome::kNumericalFailure;
         break;
     }
+    // A converged run's message, if any, notes a round-off floor.
     r.message = r.outcome == TwoPointOutcome::kConverged
-                    ? std::string()
+                    ? run.message
                     : "Newton stopped without converging: " + run.message;
   };
   r.nodes = problem.start;

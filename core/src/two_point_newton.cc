@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
 #include <Eigen/Cholesky>
 
@@ -20,8 +22,22 @@ constexpr int kMaxShifts = 30;
 // Relative size of the first shift, and its growth per failed factorization.
 constexpr double kFirstShift = 1e-10;
 constexpr double kShiftGrowth = 10.0;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 // A Newton correction this small relative to the nodes is below their resolution.
-constexpr double kRoundOffStep = 16.0 * std::numeric_limits<double>::epsilon();
+constexpr double kRoundOffStep = 16.0 * kEps;
+// Round-off floor of the gradient (see the loop): this many iterations without halving the best
+// gradient, each changing the energy by at most kFloorEnergyUlps ulps, end the run; converged if
+// the floor is within kFloorAcceptFactor of the tolerance or below kFloorAcceptAbsolute.
+constexpr int kFloorStalls = 3;
+constexpr double kFloorEnergyUlps = 1e3;
+constexpr double kFloorAcceptFactor = 100.0;
+constexpr double kFloorAcceptAbsolute = 1e-8;
+
+std::string FormatShort(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3g", v);
+  return buffer;
+}
 
 // Block LDLᵀ (block Thomas) solver for the symmetric block-tridiagonal Hessian over the interior
 // nodes 1..m (m = segments - 1). Fixed nodes (vias) get an identity block and no coupling, which
@@ -156,6 +172,8 @@ NewtonRun SolveEnergyWithNewton(const EnergyProblem& p, const NewtonSettings& se
     return run;
   };
 
+  double best_gnorm = std::numeric_limits<double>::infinity(), e_previous = e;
+  int stalls = 0;
   for (int iter = 0;; ++iter) {
     energy.Gradient(&grad);
     for (int k = 0; k <= segments; ++k) {
@@ -177,8 +195,28 @@ NewtonRun SolveEnergyWithNewton(const EnergyProblem& p, const NewtonSettings& se
       return finish(NewtonStatus::kFailed, "non-finite energy or gradient");
     }
     if (gnorm <= settings.tol) return finish(NewtonStatus::kConverged, "");
+    // The round-off floor: the gradient is a sum of terms (g d)/h whose rounding grows like N, so
+    // at large N a tight tolerance may lie below what the arithmetic resolves (~2e-10 at
+    // N = 60000 here). There Newton stops improving while the energy no longer changes
+    // measurably; a floor this close to the tolerance counts as converged, and says so.
+    if (gnorm < 0.5 * best_gnorm) {
+      best_gnorm = gnorm;
+      stalls = 0;
+    } else if (iter > 0 && std::abs(e - e_previous) <= kFloorEnergyUlps * kEps * std::abs(e)) {
+      ++stalls;
+    }
+    e_previous = e;
+    if (stalls >= kFloorStalls) {
+      const std::string floor = "gradient max-norm stalls at " + FormatShort(gnorm) +
+                                " (round-off floor at N = " + std::to_string(segments) +
+                                "), tolerance " + FormatShort(settings.tol);
+      if (gnorm <= std::max(kFloorAcceptFactor * settings.tol, kFloorAcceptAbsolute)) {
+        return finish(NewtonStatus::kConverged, floor);
+      }
+      return finish(NewtonStatus::kFailed, floor);
+    }
     if (iter >= settings.max_iterations) {
-      return finish(NewtonStatus::kIterationLimit, "gradient max-norm " + std::to_string(gnorm) +
+      return finish(NewtonStatus::kIterationLimit, "gradient max-norm " + FormatShort(gnorm) +
                                                        " after " + std::to_string(iter) +
                                                        " Newton iterations");
     }

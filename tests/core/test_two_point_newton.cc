@@ -174,5 +174,30 @@ TEST(TwoPointNewton, ProgressIterationsIncreaseAcrossTheHandOver) {
   EXPECT_EQ(seen.back(), r->iterations);
 }
 
+// At large N a tight tolerance lies below the gradient's round-off floor (the terms (g d)/h round
+// like N·eps). Newton must notice the stall, stop within a few iterations instead of spending its
+// iteration cap, and say that it stopped on the floor.
+TEST(TwoPointNewton, StopsOnTheRoundOffFloorAndSaysSo) {
+  const MetricPtr metric = *MakeRobotMetric(PaperPlanar3R(), {MetricKind::kCombined, 1.0, 1.0});
+  TwoPointOptions o = Unpolished(TwoPointMethod::kNewton, 20000);
+  o.tolerance = 1e-13;
+  const auto r = SolveTwoPoint(*metric, Vec({0.0, 0.0, 0.0}), Vec({0.318, 0.169, 0.192}), o);
+  ASSERT_THAT(r, IsOk());
+  EXPECT_EQ(r->outcome, TwoPointOutcome::kConverged) << r->message;
+  EXPECT_NE(r->message.find("round-off floor"), std::string::npos) << r->message;
+  EXPECT_LE(r->iterations, 15);
+  // The floor is a real stationary point: the answer agrees with a coarser, well-resolved solve
+  // to the discretization error (O(h²) between N and N/4 nodes at the common nodes).
+  TwoPointOptions coarse = Unpolished(TwoPointMethod::kNewton, 5000);
+  const auto c = SolveTwoPoint(*metric, Vec({0.0, 0.0, 0.0}), Vec({0.318, 0.169, 0.192}), coarse);
+  ASSERT_THAT(c, IsOk());
+  ASSERT_EQ(c->outcome, TwoPointOutcome::kConverged);
+  for (int k = 0; k <= 5000; k += 500) {
+    EXPECT_LT((r->nodes[static_cast<size_t>(4 * k)] - c->nodes[static_cast<size_t>(k)]).norm(),
+              1e-7)
+        << k;
+  }
+}
+
 }  // namespace
 }  // namespace geodesic

@@ -132,12 +132,13 @@ step "host CLI against $hostport"
   fail "the host CLI cannot reach the server through $hostport"
 
 # -- 6. SIGTERM with a solve in flight -------------------------------------------------------
-# A two-point solve that takes seconds (3R, N = 60000, unpolished: ~6 s on an idle core, ~2 s
-# per Ipopt iteration, so it is still running when the stop arrives), started from the host; the
-# stop is sent once its streamed Ipopt progress shows it running, and the drain must let it
-# finish.
+# A two-point solve that takes seconds (3R, N = 60000, unpolished, through Ipopt: ~6 s on an
+# idle core, ~2 s per Ipopt iteration, so it is still running when the stop arrives; the default
+# Newton back end would finish it in ~0.6 s), started from the host; the stop is sent once its
+# streamed progress shows it running, and the drain must let it finish.
 step "stop (SIGTERM, grace ${grace} s) with a solve in flight"
-"$host_cli" solve --example c --nodes 60000 --no-polish --samples 11 --format json --deadline 60 \
+"$host_cli" solve --example c --nodes 60000 --no-polish --method ipopt --samples 11 --format json \
+  --deadline 60 \
   --progress on --server "$hostport" >"$work/inflight.json" 2>"$work/inflight.err" &
 inflight=$!
 for _ in $(seq 1 300); do
