@@ -46,7 +46,8 @@ class BlockTridiagonalSolver {
  public:
   BlockTridiagonalSolver(int n, int m)
       : n_(n), m_(m), pivots_(static_cast<size_t>(m)), coupling_(static_cast<size_t>(m)) {
-    for (auto& llt : pivots_) llt = Eigen::LLT<Eigen::MatrixXd>(n);
+    // (Default-constructed in place: copying an LLT that has not computed anything copies its
+    // uninitialized status, which UBSan rejects.)
     for (auto& b : coupling_) b.setZero(n, n);
     work_.resize(n, n);
     scratch_.resize(n, n);
