@@ -22,9 +22,9 @@ double SecondsSince(Clock::time_point start) {
 // A request after a stopped one must succeed promptly: the worker and slot are free (and, for
 // a two-point follow-up, core's Ipopt lock too).
 void ExpectServerFree(TestServer& ts, bool two_point = true) {
-  // Up to one iteration of the stopped solve may still run (~1 s for the largest Ipopt one here
-  // on a loaded machine).
-  ASSERT_TRUE(WaitForInFlight(*ts.server, 0, 5.0)) << "the stopped solve still holds its slot";
+  // Up to one iteration of the stopped solve may still run: ~1 s for the largest ones here on an
+  // idle machine, 3–4 s under TSan or a loaded machine.
+  ASSERT_TRUE(WaitForInFlight(*ts.server, 0, 10.0)) << "the stopped solve still holds its slot";
   const auto start = Clock::now();
   const grpc::Status status = two_point ? CallTwoPoint(ts.stub.get(), SmallTwoPoint(), 60).status
                                         : CallShoot(ts.stub.get(), PaperShoot('a'), 60).status;
