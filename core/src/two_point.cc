@@ -59,6 +59,21 @@ TwoPointOutcome OutcomeFromStop(StopReason reason) {
   return reason == StopReason::kDeadline ? TwoPointOutcome::kDeadline : TwoPointOutcome::kCancelled;
 }
 
+TwoPointOutcome OutcomeFromNewton(const internal::NewtonRun& run) {
+  switch (run.status) {
+    case internal::NewtonStatus::kConverged:
+      return TwoPointOutcome::kConverged;
+    case internal::NewtonStatus::kIterationLimit:
+      return TwoPointOutcome::kIterationLimit;
+    case internal::NewtonStatus::kStopped:
+      return OutcomeFromStop(run.stop_reason);
+    case internal::NewtonStatus::kBlocked:
+    case internal::NewtonStatus::kFailed:
+      break;
+  }
+  return TwoPointOutcome::kNumericalFailure;
+}
+
 // Nodes of the joint-space straight line q0 -> q1, through the vias when there are any.
 std::vector<VectorXd> StraightLine(const VectorXd& q0, const VectorXd& q1,
                                    const std::vector<ViaPoint>& vias, int segments) {
@@ -155,13 +170,9 @@ TwoPointResult SolveCandidate(const Metric& metric, const VectorXd& q0, const Ve
       run_ipopt(tol);
       return;
     }
-    internal::NewtonSettings ns;
+    internal::NewtonSettings ns = settings;  // the settings both back ends share
     ns.tol = tol;
     ns.max_iterations = std::max(0, options.max_iterations - r.iterations);
-    ns.stop = options.stop;
-    ns.progress = &progress;
-    ns.first_iteration = r.iterations;
-    ns.continued = !r.solver.empty();
     const internal::NewtonRun run = internal::SolveEnergyWithNewton(problem, ns);
     r.timings.newton_s += run.seconds;
     r.iterations += run.iterations;
@@ -181,21 +192,7 @@ TwoPointResult SolveCandidate(const Metric& metric, const VectorXd& q0, const Ve
     r.ipopt_status = 0;
     r.ipopt_status_name = internal::NewtonStatusName(run.status);
     r.constrained = false;
-    switch (run.status) {
-      case internal::NewtonStatus::kConverged:
-        r.outcome = TwoPointOutcome::kConverged;
-        break;
-      case internal::NewtonStatus::kIterationLimit:
-        r.outcome = TwoPointOutcome::kIterationLimit;
-        break;
-      case internal::NewtonStatus::kStopped:
-        r.outcome = OutcomeFromStop(run.stop_reason);
-        break;
-      case internal::NewtonStatus::kBlocked:
-      case internal::NewtonStatus::kFailed:
-        r.outcome = TwoPointOutcome::kNumericalFailure;
-        break;
-    }
+    r.outcome = OutcomeFromNewton(run);
     // A converged run's message, if any, notes a round-off floor.
     r.message = r.outcome == TwoPointOutcome::kConverged
                     ? run.message

@@ -165,10 +165,8 @@ NewtonRun SolveEnergyWithNewton(const EnergyProblem& p, const NewtonSettings& se
   auto finish = [&](NewtonStatus status, std::string message) {
     run.status = status;
     run.message = std::move(message);
-    run.energy = e;
     run.nodes.resize(static_cast<size_t>(segments + 1));
     for (int k = 0; k <= segments; ++k) run.nodes[static_cast<size_t>(k)] = x.segment(k * n, n);
-    run.metric_evaluations = energy.metric_evaluations();
     run.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return run;
   };
@@ -182,7 +180,6 @@ NewtonRun SolveEnergyWithNewton(const EnergyProblem& p, const NewtonSettings& se
     }
     const double gnorm = grad.lpNorm<Eigen::Infinity>();
     run.iterations = iter;
-    run.gradient_norm = gnorm;
     // A continued run's first point is the last one already reported.
     const bool reported = iter == 0 && settings.continued;
     if (settings.progress != nullptr && *settings.progress && !reported) {
@@ -259,19 +256,15 @@ NewtonRun SolveEnergyWithNewton(const EnergyProblem& p, const NewtonSettings& se
       const double e_trial = energy.Energy();
       if (!std::isfinite(e_trial)) continue;
       // Below the resolution of e the decrease cannot be measured: accept a full step there.
-      const bool unmeasurable =
-          alpha == 1.0 && -slope <= 64.0 * std::numeric_limits<double>::epsilon() * std::abs(e);
+      const bool unmeasurable = alpha == 1.0 && -slope <= 64.0 * kEps * std::abs(e);
       if (e_trial <= e + kArmijo * alpha * slope || unmeasurable) {
         accepted = true;
         x.swap(trial);
         e = e_trial;
       }
     }
-    if (!accepted) {
-      energy.SetNodes(x);
-      return finish(NewtonStatus::kFailed, "line search found no decrease");
-    }
-    trial = x;
+    // (trial now holds the previous iterate; the pinned nodes, which no step moves, agree.)
+    if (!accepted) return finish(NewtonStatus::kFailed, "line search found no decrease");
   }
 }
 

@@ -47,9 +47,6 @@ struct NewtonRun {
   int iterations = 0;
   StopReason stop_reason = StopReason::kNone;
   std::vector<Eigen::VectorXd> nodes;  ///< segments+1 nodes of the last iterate
-  double energy = 0.0;
-  double gradient_norm = 0.0;  ///< max-norm of the gradient over the free nodes
-  long metric_evaluations = 0;
   double seconds = 0.0;
 };
 

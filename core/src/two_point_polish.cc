@@ -190,13 +190,13 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
   // the answer, so Newton with it contracts by about that factor per step: keep it, and measure
   // the residual with the tight shot alone. A step that contracts less refreshes it.
   constexpr double kReuseJacobianBelow = 1e-2;
+  constexpr double kGoodContraction = 1e-2;
   PolishResult out;
   out.v0 = v0_guess;
   out.residual = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd jac;
   bool jac_fresh_enough = false;
   int slow_steps = 0;
-  double previous_norm = std::numeric_limits<double>::infinity();
   double previous = std::numeric_limits<double>::infinity();
   Eigen::VectorXd v_previous = out.v0, step_previous;
   for (int it = 0;; ++it) {
@@ -274,16 +274,14 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
       out.message = "shooting Jacobian is singular (conjugate point)";
       return out;
     }
+    // Near the answer the Jacobian changes by far less than it could matter: keep it, as long as
+    // the last step contracted the residual well.
+    jac_fresh_enough = norm < kReuseJacobianBelow && norm <= kGoodContraction * previous;
     ++out.iterations;
     previous = norm;
     v_previous = out.v0;
     step_previous = step;
     out.v0 += step;
-    // Near the answer the Jacobian changes by far less than it could matter: keep it, as long as
-    // the last step contracted the residual well.
-    const bool contracted = norm <= 1e-2 * previous_norm;
-    previous_norm = norm;
-    jac_fresh_enough = norm < kReuseJacobianBelow && contracted;
   }
 }
 

@@ -30,6 +30,15 @@ struct Problem {
   bool v0_is_answer = true;  ///< the shot geodesic is the shortest one
 };
 
+// Where the geodesic from q0 with v0_true is at s = 1 (rtol 1e-13): the BVP's target.
+VectorXd ShotTarget(const Problem& p) {
+  ShootingOptions o;
+  o.sampling = Sampling::Count(2);
+  o.rtol = 1e-13;
+  o.atol = 1e-15;
+  return Shoot(*p.metric, p.q0, p.v0_true, o)->samples.back().q;
+}
+
 // Paper case (b), shot to s = 1 at rtol 1e-13: the BVP whose answer is v0 = (1, 1).
 Problem Kinetic2R() {
   Problem p;
@@ -37,11 +46,7 @@ Problem Kinetic2R() {
   p.q0 = VectorXd(2);
   p.q0 << std::numbers::pi / 6, 2 * std::numbers::pi / 3;
   p.v0_true = VectorXd::Ones(2);
-  ShootingOptions o;
-  o.sampling = Sampling::Count(2);
-  o.rtol = 1e-13;
-  o.atol = 1e-15;
-  p.q1 = Shoot(*p.metric, p.q0, p.v0_true, o)->samples.back().q;
+  p.q1 = ShotTarget(p);
   return p;
 }
 
@@ -54,11 +59,7 @@ Problem Combined3R() {
   p.q0 = VectorXd::Zero(3);
   p.v0_true = VectorXd::Ones(3);
   p.v0_is_answer = false;
-  ShootingOptions o;
-  o.sampling = Sampling::Count(2);
-  o.rtol = 1e-13;
-  o.atol = 1e-15;
-  p.q1 = Shoot(*p.metric, p.q0, p.v0_true, o)->samples.back().q;
+  p.q1 = ShotTarget(p);
   return p;
 }
 

@@ -63,30 +63,32 @@ inline void SetDeadline(grpc::ClientContext* context, double seconds) {
                         std::chrono::microseconds(static_cast<long>(seconds * 1e6)));
 }
 
-inline StreamResult<v1::ShootResponse> CallShoot(v1::GeodesicService::Stub* stub,
-                                                 const v1::ShootRequest& request,
-                                                 double deadline_s = 60) {
+/// Reads a whole server stream started by `start(&context)`, under a deadline.
+template <typename Response, typename Start>
+StreamResult<Response> ReadStream(double deadline_s, Start start) {
   grpc::ClientContext context;
   SetDeadline(&context, deadline_s);
-  StreamResult<v1::ShootResponse> out;
-  auto reader = stub->Shoot(&context, request);
-  v1::ShootResponse response;
+  StreamResult<Response> out;
+  auto reader = start(&context);
+  Response response;
   while (reader->Read(&response)) out.messages.push_back(response);
   out.status = reader->Finish();
   return out;
 }
 
+inline StreamResult<v1::ShootResponse> CallShoot(v1::GeodesicService::Stub* stub,
+                                                 const v1::ShootRequest& request,
+                                                 double deadline_s = 60) {
+  return ReadStream<v1::ShootResponse>(
+      deadline_s, [&](grpc::ClientContext* context) { return stub->Shoot(context, request); });
+}
+
 inline StreamResult<v1::SolveTwoPointResponse> CallTwoPoint(v1::GeodesicService::Stub* stub,
                                                             const v1::SolveTwoPointRequest& request,
                                                             double deadline_s = 60) {
-  grpc::ClientContext context;
-  SetDeadline(&context, deadline_s);
-  StreamResult<v1::SolveTwoPointResponse> out;
-  auto reader = stub->SolveTwoPoint(&context, request);
-  v1::SolveTwoPointResponse response;
-  while (reader->Read(&response)) out.messages.push_back(response);
-  out.status = reader->Finish();
-  return out;
+  return ReadStream<v1::SolveTwoPointResponse>(deadline_s, [&](grpc::ClientContext* context) {
+    return stub->SolveTwoPoint(context, request);
+  });
 }
 
 /// The samples of a stream in order, checking that batches are contiguous.
