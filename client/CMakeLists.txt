@@ -31,7 +31,6 @@ target_link_libraries(geodesic_cli_format PRIVATE geodesic_warnings)
 
 add_executable(geodesic_cli
   main.cc
-  baseline_path.cc
   channel.cc
   cli_options.cc
   cmd_health.cc
@@ -43,7 +42,7 @@ add_executable(geodesic_cli
   repeat.cc
   rpc_error.cc)
 set_target_properties(geodesic_cli PROPERTIES OUTPUT_NAME geodesic)
-target_link_libraries(geodesic_cli PRIVATE geodesic_cli_format geodesic_proto
+target_link_libraries(geodesic_cli PRIVATE geodesic_cli_format geodesic_proto geodesic_rpc_support
                       geodesic_cli_health_proto CLI11::CLI11 gRPC::grpc++ geodesic_warnings)
 install(TARGETS geodesic_cli RUNTIME DESTINATION bin)
 # GCC 12 reports a false -Wnull-dereference inside CLI11's own CLI::detail::split (inlined into

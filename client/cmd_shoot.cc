@@ -5,7 +5,6 @@
 #include <iostream>
 #include <memory>
 
-#include "baseline_path.h"
 #include "commands.h"
 #include "geodesic/v1/geodesic.grpc.pb.h"
 #include "output_format.h"
@@ -112,11 +111,11 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
   if (!f.plot.empty() && !trajectory.points.empty()) {
     std::string error;
     // Paper Fig. 3b: the joint interpolation between the same end points, for comparison.
-    std::vector<double> q_end = trajectory.points.back().q;
-    if (!BaselineEndEffectorPath(stub, f.connection, request.robot(), request.metric(),
-                                 std::vector<double>(request.q0().begin(), request.q0().end()),
-                                 q_end, 101, &trajectory.baseline_ee, &error)) {
-      std::cerr << "warning: plot without baseline: " << error << '\n';
+    for (const v1::Point3& p : summary.baseline().ee_path()) {
+      trajectory.baseline_ee.push_back({p.x(), p.y(), p.z()});
+    }
+    if (trajectory.baseline_ee.empty()) {
+      std::cerr << "warning: plot without baseline (the metric is singular on the chord)\n";
     }
     const std::string title = "Initial-value geodesic: " + query;
     if (!WriteTrajectorySvg(trajectory, title, f.plot, &error)) {
@@ -151,6 +150,7 @@ int RunShoot(const ShootFlags& f) {
   if (app.count("--min-rcond")) request.set_min_rcond(f.min_rcond);
   if (app.count("--max-steps")) request.set_max_steps(f.max_steps);
   request.set_batch_size(f.batch_size);
+  request.set_include_baseline(!f.plot.empty());
 
   if (f.print_request) {
     std::cout << ToJsonLine(request) << '\n';

@@ -64,7 +64,7 @@ SummaryLines Summary(const v1::TwoPointSummary& s, const std::string& query,
   lines.push_back({"baseline energy", FormatNumber(s.baseline().energy(), 12) + " (" +
                                           Saved(s.energy(), s.baseline().energy()) + ")"});
   lines.push_back(
-      {"iterations", std::to_string(s.iterations()) + " " + s.solver() + " (" + s.ipopt_status() +
+      {"iterations", std::to_string(s.iterations()) + " " + s.solver() + " (" + s.solver_status() +
                          ")" +
                          (s.polished() ? ", polish " + std::to_string(s.polish_iterations()) +
                                              (s.polish_succeeded() ? " (succeeded)" : " (failed)")

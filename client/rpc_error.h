@@ -6,6 +6,8 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "support/grpc_code_name.h"
+
 namespace geodesic::cli {
 
 /// Process exit codes (documented in `geodesic --help`).
@@ -18,8 +20,7 @@ enum ExitCode : int {
   kExitOutputError = 6,   ///< the answer could not be written (plot file, ...)
 };
 
-/// "INVALID_ARGUMENT" for a gRPC status code.
-const char* GrpcCodeName(grpc::StatusCode code);
+using rpc::GrpcCodeName;
 
 /// Prints "error: INVALID_ARGUMENT: <message>" and, when the status carries google.rpc.Status
 /// details, each google.rpc.BadRequest field violation ("  field q0[2]: is NaN") and the type

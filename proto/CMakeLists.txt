@@ -50,3 +50,9 @@ add_library(geodesic_proto ${_sources})
 target_include_directories(geodesic_proto SYSTEM PUBLIC ${GEODESIC_PROTO_OUT})
 target_link_libraries(geodesic_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 set_target_properties(geodesic_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Hand-written support shared by server/ and client/ (code names, ...).
+add_library(geodesic_rpc_support support/grpc_code_name.cc)
+target_include_directories(geodesic_rpc_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(geodesic_rpc_support PUBLIC gRPC::grpc++ PRIVATE geodesic_warnings)
+set_target_properties(geodesic_rpc_support PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -5,7 +5,7 @@ find_package(CLI11 CONFIG REQUIRED)
 add_library(geodesic_server_lib convert.cc logging.cc server.cc service.cc)
 target_include_directories(geodesic_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(geodesic_server_lib
-  PUBLIC geodesic_core geodesic_proto gRPC::grpc++ spdlog::spdlog
+  PUBLIC geodesic_core geodesic_proto geodesic_rpc_support gRPC::grpc++ spdlog::spdlog
   PRIVATE gRPC::grpc++_reflection geodesic_warnings)
 
 add_executable(geodesic_server main.cc)

@@ -2,64 +2,24 @@
 
 #include <cmath>
 #include <limits>
-#include <regex>
 
 #include <fmt/format.h>
 
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
+#include "geodesic/robots.h"
 #include "google/rpc/error_details.pb.h"
 #include "google/rpc/status.pb.h"
 
 namespace geodesic::server {
 namespace {
 
-// True if `path` is `prefix` or starts with it followed by '.' or '['.
-bool HasPathPrefix(std::string_view path, std::string_view prefix) {
-  if (path.substr(0, prefix.size()) != prefix) return false;
-  return path.size() == prefix.size() || path[prefix.size()] == '.' || path[prefix.size()] == '[';
-}
-
-std::string ReplacePathPrefix(const std::string& path, std::string_view from, std::string_view to) {
-  return std::string(to) + path.substr(from.size());
-}
-
-// Core's field paths that differ from the proto's, per RPC. First match wins.
-struct PathRewrite {
-  std::string_view from, to;
-};
-constexpr PathRewrite kShootRewrites[] = {{"options", ""}};
-constexpr PathRewrite kTwoPointRewrites[] = {{"options.nodes", "nodes"},
-                                             {"options.limits", "limits"},
-                                             {"options.vias", "vias"},
-                                             {"options.initial_guess", "initial_guess"},
-                                             {"duration", "time_scaling.duration"},
-                                             {"metric_speed", "time_scaling.metric_speed"},
-                                             {"scaling", "time_scaling"}};
-constexpr PathRewrite kRobotRewrites[] = {{"lengths", "robot.planar.link_lengths"},
-                                          {"masses", "robot.planar.tip_masses"}};
-
-std::string Rewrite(const std::string& path, const PathRewrite* begin, const PathRewrite* end) {
-  for (const PathRewrite* r = begin; r != end; ++r) {
-    if (HasPathPrefix(path, r->from)) {
-      std::string out = ReplacePathPrefix(path, r->from, r->to);
-      if (r->to.empty() && !out.empty() && out[0] == '.') out.erase(0, 1);
-      return out;
-    }
-  }
-  return path;
-}
-
-Status RobotError(const Status& status) {
-  return Status(status.code(),
-                Rewrite(status.field(), std::begin(kRobotRewrites), std::end(kRobotRewrites)),
-                status.message());
-}
-
 std::vector<double> StdVector(const google::protobuf::RepeatedField<double>& values) {
   return std::vector<double>(values.begin(), values.end());
 }
 
-StatusOr<JointLimits> LimitsFromProto(const v1::JointLimits& limits, int n,
-                                      const std::string& field) {
+// Limits of a request (n joints); errors are relative to the limits message ("lower[2]").
+StatusOr<JointLimits> LimitsFromProto(const v1::JointLimits& limits, int n) {
   if (limits.lower_size() == 0 && limits.upper_size() == 0) return JointLimits::Unbounded(n, true);
   JointLimits out;
   out.lower = VectorFromProto(limits.lower());
@@ -70,61 +30,50 @@ StatusOr<JointLimits> LimitsFromProto(const v1::JointLimits& limits, int n,
     out.periodic[static_cast<size_t>(i)] = std::isinf(out.lower[i]) && out.lower[i] < 0 &&
                                            std::isinf(out.upper[i]) && out.upper[i] > 0;
   }
-  GEODESIC_RETURN_IF_ERROR(out.Validate(n, field));
+  GEODESIC_RETURN_IF_ERROR(out.Validate(n));
   return out;
 }
 
+StatusOr<RobotPtr> PlanarFromProto(const v1::PlanarChain& chain, const ServiceLimits& limits,
+                                   std::string* label) {
+  const int n = chain.link_lengths_size();
+  if (n > limits.max_dof) {
+    return InvalidArgumentError(
+        "link_lengths",
+        fmt::format("has {} links, more than this server's cap of {}", n, limits.max_dof));
+  }
+  *label = fmt::format("planar{}", n);
+  JointLimits joint_limits = JointLimits::Unbounded(n, /*periodic=*/true);
+  if (chain.has_limits()) {
+    StatusOr<JointLimits> l = LimitsFromProto(chain.limits(), n);
+    if (!l.ok()) return l.status().WithFieldPrefix("limits");
+    joint_limits = std::move(*l);
+  }
+  StatusOr<std::shared_ptr<const PlanarArm>> arm =
+      PlanarArm::Create(*label, StdVector(chain.link_lengths()), StdVector(chain.tip_masses()),
+                        std::move(joint_limits));
+  if (!arm.ok()) return arm.status();
+  return RobotPtr(std::move(*arm));
+}
+
+// Errors are relative to the request's robot message.
 StatusOr<RobotPtr> RobotFromProto(const v1::Robot& robot, const ServiceLimits& limits,
                                   std::string* label) {
   switch (robot.model_case()) {
-    case v1::Robot::kBuiltinName: {
-      for (const auto& arm : BuiltinRobots()) {
-        if (arm->name() == robot.builtin_name()) {
-          *label = arm->name();
-          return RobotPtr(arm);
-        }
-      }
-      std::string known;
-      for (const auto& arm : BuiltinRobots()) known += (known.empty() ? "" : ", ") + arm->name();
-      return InvalidArgumentError(
-          "robot.builtin_name",
-          fmt::format("unknown robot \"{}\"; built-in robots: {}", robot.builtin_name(), known));
-    }
+    case v1::Robot::kBuiltinName:
+      *label = robot.builtin_name();
+      return FindBuiltinRobot(robot.builtin_name());
     case v1::Robot::kPlanar: {
-      const v1::PlanarChain& chain = robot.planar();
-      const int n = chain.link_lengths_size();
-      if (n > limits.max_dof) {
-        return InvalidArgumentError(
-            "robot.planar.link_lengths",
-            fmt::format("has {} links, more than this server's cap of {}", n, limits.max_dof));
-      }
-      if (chain.tip_masses_size() != n) {
-        return InvalidArgumentError(
-            "robot.planar.tip_masses",
-            fmt::format("expected {} entries (one per link), got {}", n, chain.tip_masses_size()));
-      }
-      *label = fmt::format("planar{}", n);
-      StatusOr<std::shared_ptr<const PlanarArm>> arm = [&]() {
-        if (!chain.has_limits()) {
-          return PlanarArm::Create(*label, StdVector(chain.link_lengths()),
-                                   StdVector(chain.tip_masses()));
-        }
-        StatusOr<JointLimits> joint_limits =
-            LimitsFromProto(chain.limits(), n, "robot.planar.limits");
-        if (!joint_limits.ok())
-          return StatusOr<std::shared_ptr<const PlanarArm>>(joint_limits.status());
-        return PlanarArm::Create(*label, StdVector(chain.link_lengths()),
-                                 StdVector(chain.tip_masses()), std::move(*joint_limits));
-      }();
-      if (!arm.ok()) return RobotError(arm.status());
-      return RobotPtr(std::move(*arm));
+      StatusOr<RobotPtr> arm = PlanarFromProto(robot.planar(), limits, label);
+      if (!arm.ok()) return arm.status().WithFieldPrefix("planar");
+      return arm;
     }
-    case v1::Robot::kUrdf:  // The service handler answers UNIMPLEMENTED before getting here.
-      return InvalidArgumentError("robot.urdf", "URDF robots are not supported yet");
+    case v1::Robot::kUrdf:  // The service answers UNIMPLEMENTED before getting here.
+      return InvalidArgumentError("urdf", "URDF robots are not supported yet");
     case v1::Robot::MODEL_NOT_SET:
       break;
   }
-  return InvalidArgumentError("robot", "is required: set builtin_name or planar");
+  return InvalidArgumentError("", "is required: set builtin_name or planar");
 }
 
 StatusOr<MetricSpec> MetricSpecFromProto(const v1::Metric& metric) {
@@ -149,35 +98,66 @@ StatusOr<MetricSpec> MetricSpecFromProto(const v1::Metric& metric) {
       return InvalidArgumentError("metric.kind",
                                   fmt::format("unknown value {}", static_cast<int>(metric.kind())));
   }
-  GEODESIC_RETURN_IF_ERROR(spec.Validate());
   return spec;
 }
 
-Status CheckSampleCap(const Sampling& sampling, double t_final, const ServiceLimits& limits,
-                      const std::string& field) {
-  const double count = sampling.count > 0 ? sampling.count : std::ceil(t_final / sampling.step) + 1;
-  if (count > static_cast<double>(limits.max_samples)) {
-    return InvalidArgumentError(
-        field + (sampling.count > 0 ? ".count" : ".step"),
-        fmt::format("asks for {:.0f} samples, more than this server's cap of {}", count,
-                    limits.max_samples));
+// Sampling from a request (unset: 101 samples), capped at this server's sample cap.
+StatusOr<Sampling> SamplingFromProto(const v1::Sampling& sampling, const ServiceLimits& limits) {
+  Sampling out = Sampling::Count(101);
+  switch (sampling.spec_case()) {
+    case v1::Sampling::kCount:
+      // Sampling's own convention (count == 0 means "use step") cannot express "count = 0 given".
+      if (sampling.count() <= 0) {
+        return InvalidArgumentError("sampling.count",
+                                    fmt::format("must be >= 2, got {}", sampling.count()));
+      }
+      out = Sampling::Count(sampling.count());
+      break;
+    case v1::Sampling::kStep:
+      if (!(sampling.step() > 0)) return InvalidArgumentError("sampling.step", "must be > 0");
+      out = Sampling::Step(sampling.step());
+      break;
+    case v1::Sampling::SPEC_NOT_SET:
+      break;
   }
-  return OkStatus();
+  out.max_samples = limits.max_samples;
+  return out;
+}
+
+TimeScaling TimeScalingFromProto(const v1::TimeScaling& scaling) {
+  switch (scaling.spec_case()) {
+    case v1::TimeScaling::kDuration:
+      return TimeScaling::Duration(scaling.duration());
+    case v1::TimeScaling::kMetricSpeed:
+      return TimeScaling::MetricSpeed(scaling.metric_speed());
+    case v1::TimeScaling::SPEC_NOT_SET:
+      break;
+  }
+  return TimeScaling::Duration(1.0);
+}
+
+StatusOr<TwoPointMethod> MethodFromProto(v1::SolverMethod method) {
+  switch (method) {
+    case v1::SOLVER_METHOD_UNSPECIFIED:
+    case v1::SOLVER_METHOD_AUTO:
+      return TwoPointMethod::kAuto;
+    case v1::SOLVER_METHOD_IPOPT:
+      return TwoPointMethod::kIpopt;
+    case v1::SOLVER_METHOD_NEWTON:
+      return TwoPointMethod::kNewton;
+    default:
+      return InvalidArgumentError(
+          "options.method", fmt::format("unknown solver method {}", static_cast<int>(method)));
+  }
 }
 
 }  // namespace
-
-std::vector<std::shared_ptr<const PlanarArm>> BuiltinRobots() {
-  static const auto* const kRobots =
-      new std::vector<std::shared_ptr<const PlanarArm>>{PaperPlanar2R(), PaperPlanar3R()};
-  return *kRobots;
-}
 
 StatusOr<Model> ModelFromProto(const v1::Robot& robot, const v1::Metric& metric,
                                const ServiceLimits& limits) {
   Model model;
   StatusOr<RobotPtr> r = RobotFromProto(robot, limits, &model.robot_label);
-  if (!r.ok()) return r.status();
+  if (!r.ok()) return r.status().WithFieldPrefix("robot");
   model.robot = std::move(*r);
   StatusOr<MetricSpec> spec = MetricSpecFromProto(metric);
   if (!spec.ok()) return spec.status();
@@ -193,27 +173,6 @@ VectorXd VectorFromProto(const google::protobuf::RepeatedField<double>& values) 
   return v;
 }
 
-StatusOr<Sampling> SamplingFromProto(const v1::Sampling& sampling, double t_final,
-                                     const ServiceLimits& limits, const std::string& field) {
-  Sampling out = Sampling::Count(101);
-  if (sampling.spec_case() == v1::Sampling::kCount) out = Sampling::Count(sampling.count());
-  if (sampling.spec_case() == v1::Sampling::kStep) out = Sampling::Step(sampling.step());
-  if (sampling.spec_case() == v1::Sampling::kStep && !(sampling.step() > 0)) {
-    // Sampling's own convention (count == 0 means "use step") cannot express "step = 0 given".
-    return InvalidArgumentError(field + ".step", "must be > 0");
-  }
-  if (sampling.spec_case() == v1::Sampling::kCount && sampling.count() <= 0) {
-    return InvalidArgumentError(field + ".count",
-                                fmt::format("must be >= 2, got {}", sampling.count()));
-  }
-  // The server's cap first: it is below core's, and a cap is INVALID_ARGUMENT here.
-  if (std::isfinite(t_final) && t_final > 0) {
-    GEODESIC_RETURN_IF_ERROR(CheckSampleCap(out, t_final, limits, field));
-  }
-  GEODESIC_RETURN_IF_ERROR(out.Validate(t_final, field));
-  return out;
-}
-
 StatusOr<int> BatchSizeFromProto(int requested, const ServiceLimits& limits) {
   if (requested == 0) return limits.default_batch_size;
   if (requested < 0 || requested > limits.max_batch_size) {
@@ -224,42 +183,39 @@ StatusOr<int> BatchSizeFromProto(int requested, const ServiceLimits& limits) {
   return requested;
 }
 
-StatusOr<ShootingOptions> ShootingOptionsFromProto(const v1::ShootRequest& request,
-                                                   const ServiceLimits& limits) {
-  ShootingOptions options;
-  if (request.has_t_final()) options.t_final = request.t_final();
-  if (request.has_rtol()) options.rtol = request.rtol();
-  if (request.has_atol()) options.atol = request.atol();
-  if (request.has_max_steps()) options.max_steps = request.max_steps();
-  if (request.has_min_rcond()) options.min_rcond = request.min_rcond();
-  // Validate the span first: the sampling is checked against it.
-  options.sampling = Sampling::Count(2);
-  Status status = options.Validate();
-  if (!status.ok()) {
-    return Status(status.code(), ProtoFieldPath("Shoot", status.field()), status.message());
-  }
-  StatusOr<Sampling> sampling =
-      SamplingFromProto(request.sampling(), options.t_final, limits, "sampling");
+StatusOr<ShootInput> ShootFromProto(const v1::ShootRequest& request, const ServiceLimits& limits) {
+  ShootInput in;
+  in.problem.q0 = VectorFromProto(request.q0());
+  in.problem.qd0 = VectorFromProto(request.qd0());
+  if (request.has_t_final()) in.problem.t_final = request.t_final();
+  StatusOr<Sampling> sampling = SamplingFromProto(request.sampling(), limits);
   if (!sampling.ok()) return sampling.status();
-  options.sampling = *sampling;
-  return options;
+  in.problem.sampling = *sampling;
+  in.problem.baseline_samples = request.include_baseline() ? 101 : 0;
+  if (request.has_rtol()) in.settings.rtol = request.rtol();
+  if (request.has_atol()) in.settings.atol = request.atol();
+  if (request.has_max_steps()) in.settings.max_steps = request.max_steps();
+  if (request.has_min_rcond()) in.settings.min_rcond = request.min_rcond();
+  return in;
 }
 
-StatusOr<TwoPointOptions> TwoPointOptionsFromProto(const v1::SolveTwoPointRequest& request,
-                                                   const Robot& robot,
-                                                   const ServiceLimits& limits) {
-  TwoPointOptions options;
-  if (request.nodes() != 0) options.nodes = request.nodes();
-  if (options.nodes > limits.max_nodes) {
-    return InvalidArgumentError("nodes", fmt::format("N = {} exceeds this server's cap of {}",
-                                                     options.nodes, limits.max_nodes));
+StatusOr<TwoPointInput> TwoPointFromProto(const v1::SolveTwoPointRequest& request,
+                                          const Robot& robot, const ServiceLimits& limits) {
+  TwoPointInput in;
+  TwoPointProblem& p = in.problem;
+  p.q0 = VectorFromProto(request.q0());
+  p.q1 = VectorFromProto(request.q1());
+  if (request.nodes() != 0) p.nodes = request.nodes();
+  if (p.nodes > limits.max_nodes) {
+    return InvalidArgumentError(
+        "nodes", fmt::format("N = {} exceeds this server's cap of {}", p.nodes, limits.max_nodes));
   }
   if (request.has_limits()) {
-    StatusOr<JointLimits> joint_limits = LimitsFromProto(request.limits(), robot.dof(), "limits");
-    if (!joint_limits.ok()) return joint_limits.status();
-    options.limits = std::move(*joint_limits);
+    StatusOr<JointLimits> joint_limits = LimitsFromProto(request.limits(), robot.dof());
+    if (!joint_limits.ok()) return joint_limits.status().WithFieldPrefix("limits");
+    p.limits = std::move(*joint_limits);
   } else {
-    options.limits = robot.limits();
+    p.limits = robot.limits();
   }
   if (request.vias_size() > limits.max_vias) {
     return InvalidArgumentError("vias",
@@ -267,72 +223,27 @@ StatusOr<TwoPointOptions> TwoPointOptionsFromProto(const v1::SolveTwoPointReques
                                             request.vias_size(), limits.max_vias));
   }
   for (const v1::ViaPoint& via : request.vias()) {
-    options.vias.push_back(ViaPoint{via.node(), VectorFromProto(via.q())});
-  }
-  if (request.initial_guess_size() > 0 && request.initial_guess_size() != options.nodes + 1) {
-    return InvalidArgumentError("initial_guess",
-                                fmt::format("expected nodes + 1 = {} configurations, got {}",
-                                            options.nodes + 1, request.initial_guess_size()));
+    p.vias.push_back(ViaPoint{via.node(), VectorFromProto(via.q())});
   }
   for (const v1::Configuration& c : request.initial_guess()) {
-    options.initial_guess.push_back(VectorFromProto(c.q()));
+    p.initial_guess.push_back(VectorFromProto(c.q()));
   }
+  p.time_scaling = TimeScalingFromProto(request.time_scaling());
+  StatusOr<Sampling> sampling = SamplingFromProto(request.sampling(), limits);
+  if (!sampling.ok()) return sampling.status();
+  p.sampling = *sampling;
+
   const v1::TwoPointSolverOptions& o = request.options();
-  if (o.has_tolerance()) options.tolerance = o.tolerance();
-  if (o.has_max_iterations()) options.max_iterations = o.max_iterations();
-  if (o.has_polish()) options.polish = o.polish();
-  if (o.has_polish_tolerance()) options.polish_tolerance = o.polish_tolerance();
-  if (o.has_try_wraparound()) options.try_wraparound = o.try_wraparound();
-  switch (o.method()) {
-    case v1::SOLVER_METHOD_UNSPECIFIED:
-    case v1::SOLVER_METHOD_AUTO:
-      options.method = TwoPointMethod::kAuto;
-      break;
-    case v1::SOLVER_METHOD_IPOPT:
-      options.method = TwoPointMethod::kIpopt;
-      break;
-    case v1::SOLVER_METHOD_NEWTON:
-      options.method = TwoPointMethod::kNewton;
-      break;
-    default:
-      return InvalidArgumentError(
-          "options.method", fmt::format("unknown solver method {}", static_cast<int>(o.method())));
-  }
-  Status status = options.Validate(robot.dof());
-  if (!status.ok()) {
-    return Status(status.code(), ProtoFieldPath("SolveTwoPoint", status.field()), status.message());
-  }
-  return options;
-}
-
-TimeScaling TimeScalingFromProto(const v1::TimeScaling& scaling) {
-  TimeScaling out;
-  switch (scaling.spec_case()) {
-    case v1::TimeScaling::kDuration:
-      out.duration = scaling.duration();
-      break;
-    case v1::TimeScaling::kMetricSpeed:
-      out.metric_speed = scaling.metric_speed();
-      break;
-    case v1::TimeScaling::SPEC_NOT_SET:
-      out.duration = 1.0;
-      break;
-  }
-  return out;
-}
-
-std::string ProtoFieldPath(std::string_view rpc, const std::string& core_field) {
-  if (rpc == "Shoot") {
-    return Rewrite(core_field, std::begin(kShootRewrites), std::end(kShootRewrites));
-  }
-  if (rpc == "SolveTwoPoint") {
-    std::string path =
-        Rewrite(core_field, std::begin(kTwoPointRewrites), std::end(kTwoPointRewrites));
-    // Core indexes a guess as initial_guess[i][j]; the proto nests it as initial_guess[i].q[j].
-    static const std::regex kGuess(R"(^initial_guess\[(\d+)\](\[\d+\])?$)");
-    return std::regex_replace(path, kGuess, "initial_guess[$1].q$2");
-  }
-  return core_field;
+  TwoPointSettings& s = in.settings;
+  if (o.has_tolerance()) s.tolerance = o.tolerance();
+  if (o.has_max_iterations()) s.max_iterations = o.max_iterations();
+  if (o.has_polish()) s.polish = o.polish();
+  if (o.has_polish_tolerance()) s.polish_tolerance = o.polish_tolerance();
+  if (o.has_try_wraparound()) s.try_wraparound = o.try_wraparound();
+  StatusOr<TwoPointMethod> method = MethodFromProto(o.method());
+  if (!method.ok()) return method.status();
+  s.method = *method;
+  return in;
 }
 
 void PointToProto(const Eigen::Vector3d& p, v1::Point3* out) {
@@ -358,17 +269,25 @@ void MatrixToProto(const MatrixXd& m, v1::Matrix* out) {
   }
 }
 
-void PlanarArmToProto(const PlanarArm& arm, v1::PlanarChain* out) {
-  out->mutable_link_lengths()->Add(arm.lengths().begin(), arm.lengths().end());
-  out->mutable_tip_masses()->Add(arm.masses().begin(), arm.masses().end());
+void RobotInfoToProto(const Robot& robot, const std::string& description, v1::RobotInfo* out) {
+  out->set_name(robot.name());
+  out->set_dof(robot.dof());
+  out->set_description(description);
+  const auto* arm = dynamic_cast<const PlanarArm*>(&robot);
+  if (arm == nullptr) return;
+  out->mutable_planar()->mutable_link_lengths()->Add(arm->lengths().begin(), arm->lengths().end());
+  out->mutable_planar()->mutable_tip_masses()->Add(arm->masses().begin(), arm->masses().end());
   bool bounded = false;
-  for (int i = 0; i < arm.dof(); ++i) bounded = bounded || arm.limits().IsBounded(i);
+  for (int i = 0; i < arm->dof(); ++i) bounded = bounded || arm->limits().IsBounded(i);
   if (bounded) {
-    const JointLimits& l = arm.limits();
-    out->mutable_limits()->mutable_lower()->Add(l.lower.data(), l.lower.data() + l.lower.size());
-    out->mutable_limits()->mutable_upper()->Add(l.upper.data(), l.upper.data() + l.upper.size());
+    const JointLimits& l = arm->limits();
+    v1::JointLimits* limits = out->mutable_planar()->mutable_limits();
+    limits->mutable_lower()->Add(l.lower.data(), l.lower.data() + l.lower.size());
+    limits->mutable_upper()->Add(l.upper.data(), l.upper.data() + l.upper.size());
   }
 }
+
+namespace {
 
 v1::ShootOutcome ShootOutcomeToProto(ShootingOutcome outcome) {
   switch (outcome) {
@@ -406,6 +325,16 @@ v1::TwoPointOutcome TwoPointOutcomeToProto(TwoPointOutcome outcome) {
   return v1::TWO_POINT_OUTCOME_UNSPECIFIED;
 }
 
+void BaselineToProto(const BaselineResult& in, v1::Baseline* out) {
+  out->set_length(in.length);
+  out->set_energy(in.energy);
+  for (const VectorXd& q : in.path)
+    out->add_path()->mutable_q()->Add(q.data(), q.data() + q.size());
+  for (const Eigen::Vector3d& p : in.ee_path) PointToProto(p, out->add_ee_path());
+}
+
+}  // namespace
+
 void ShootSummaryToProto(const ShootingResult& result, v1::ShootSummary* out) {
   out->set_outcome(ShootOutcomeToProto(result.outcome));
   out->set_message(result.message);
@@ -415,12 +344,13 @@ void ShootSummaryToProto(const ShootingResult& result, v1::ShootSummary* out) {
   out->set_rejected_steps(result.rejected_steps);
   out->set_metric_evaluations(result.metric_evaluations);
   out->set_solve_seconds(result.seconds);
+  if (!result.baseline.path.empty()) BaselineToProto(result.baseline, out->mutable_baseline());
 }
 
 void TwoPointSummaryToProto(const TwoPointResult& result, v1::TwoPointSummary* out) {
   out->set_outcome(TwoPointOutcomeToProto(result.outcome));
   out->set_message(result.message);
-  out->set_ipopt_status(result.ipopt_status_name);
+  out->set_solver_status(result.solver_status);
   out->set_solver(result.solver);
   out->set_iterations(result.iterations);
   out->set_length(result.length);
@@ -436,19 +366,16 @@ void TwoPointSummaryToProto(const TwoPointResult& result, v1::TwoPointSummary* o
   out->set_constrained(result.constrained);
   out->set_discretization_error(result.discretization_error);
   out->set_nodes(result.nodes.empty() ? 0 : static_cast<int>(result.nodes.size()) - 1);
-  v1::Baseline* baseline = out->mutable_baseline();
-  baseline->set_length(result.baseline.length);
-  baseline->set_energy(result.baseline.energy);
-  for (const VectorXd& q : result.baseline.path) {
-    baseline->add_path()->mutable_q()->Add(q.data(), q.data() + q.size());
-  }
-  for (const Eigen::Vector3d& p : result.baseline.ee_path) PointToProto(p, baseline->add_ee_path());
+  BaselineToProto(result.baseline, out->mutable_baseline());
+  out->set_sample_count(static_cast<int>(result.samples.size()));
+  out->set_duration(result.duration);
   v1::TwoPointTimings* timings = out->mutable_timings();
   timings->set_setup_seconds(result.timings.setup_s);
   timings->set_ipopt_seconds(result.timings.ipopt_s);
   timings->set_newton_seconds(result.timings.newton_s);
   timings->set_polish_seconds(result.timings.polish_s);
-  timings->set_solve_seconds(result.timings.total_s);
+  timings->set_solve_seconds(result.timings.solve_s);
+  timings->set_sampling_seconds(result.timings.sampling_s);
 }
 
 grpc::StatusCode GrpcCode(StatusCode code) {
@@ -473,10 +400,10 @@ grpc::StatusCode GrpcCode(StatusCode code) {
   return grpc::StatusCode::INTERNAL;
 }
 
-grpc::Status ToGrpcStatus(std::string_view rpc, const Status& status) {
+grpc::Status ToGrpcStatus(const Status& status) {
   if (status.ok()) return grpc::Status::OK;
   const grpc::StatusCode code = GrpcCode(status.code());
-  const std::string field = ProtoFieldPath(rpc, status.field());
+  const std::string& field = status.field();
   const std::string message = field.empty() ? status.message() : field + ": " + status.message();
   if (field.empty()) return grpc::Status(code, message);
   google::rpc::BadRequest bad_request;

@@ -8,7 +8,7 @@
 #include <grpcpp/resource_quota.h>
 #include <spdlog/spdlog.h>
 
-#include "geodesic/robot.h"
+#include "geodesic/planar_arm.h"
 #include "geodesic/trajectory.h"
 #include "geodesic/two_point.h"
 #include "logging.h"
@@ -16,9 +16,9 @@
 namespace geodesic::server {
 
 Status ServiceLimits::Validate() const {
-  if (max_nodes < 2 || max_nodes > TwoPointOptions::kMaxNodes) {
+  if (max_nodes < 2 || max_nodes > TwoPointProblem::kMaxNodes) {
     return InvalidArgumentError("max_nodes", fmt::format("must be in [2, {}], got {}",
-                                                         TwoPointOptions::kMaxNodes, max_nodes));
+                                                         TwoPointProblem::kMaxNodes, max_nodes));
   }
   if (max_samples < 2 || max_samples > Sampling::kMaxSamples) {
     return InvalidArgumentError("max_samples", fmt::format("must be in [2, {}], got {}",

@@ -1,9 +1,12 @@
 #pragma once
-// GeodesicService: the RPC handlers. Each validates and converts its request (convert.h), calls
-// core, and streams the answer back. Shoot and SolveTwoPoint hold one of a fixed number of solve
-// slots while they run; a call that finds none free gets RESOURCE_EXHAUSTED at once.
+// GeodesicService: the RPC handlers. Every RPC opens the same way (Handle: count, one log line,
+// robot and metric); the solves go on the same way too (HandleSolve: convert the request
+// (convert.h), let core validate it, take one of a fixed number of solve slots, stop on
+// cancellation or deadline), then call core and stream the answer back. A solve that finds no
+// free slot gets RESOURCE_EXHAUSTED at once.
 
 #include <atomic>
+#include <string_view>
 
 #include <grpcpp/grpcpp.h>
 
@@ -38,6 +41,21 @@ class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Servic
 
  private:
   class SolveSlot;
+  struct Call;
+  struct StopPolicy;
+
+  /// The opening of every RPC: counts it, keeps its log line, resolves robot and metric, then
+  /// runs body(Call&) -> grpc::Status and logs how it ended.
+  template <typename Body>
+  grpc::Status Handle(std::string_view rpc, grpc::ServerContext* context, const v1::Robot& robot,
+                      const v1::Metric& metric, Body&& body);
+  /// Handle() for a solve: prepare(Call&) converts and validates the request into a core solver
+  /// (StatusOr), then a solve slot and the stop policy are taken and run(Call&, solver,
+  /// StopPolicy&) solves and streams.
+  template <typename Prepare, typename Run>
+  grpc::Status HandleSolve(std::string_view rpc, grpc::ServerContext* context,
+                           const v1::Robot& robot, const v1::Metric& metric, Prepare&& prepare,
+                           Run&& run);
 
   ServiceLimits limits_;
   std::atomic<int> in_flight_{0};

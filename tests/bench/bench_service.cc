@@ -25,7 +25,9 @@
 #include <benchmark/benchmark.h>
 #include <grpcpp/grpcpp.h>
 
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 #include "geodesic/two_point.h"
 #include "geodesic/v1/geodesic.grpc.pb.h"
 #include "logging.h"
@@ -50,18 +52,11 @@ constexpr int kSamples = 101;
 
 const Case& GetCase(int64_t index) {
   static const Case cases[] = {
-      {PaperPlanar2R(),
-       "planar2r",
-       {MetricKind::kKinetic},
+      {PaperPlanar2R(), "planar2r", MetricSpec::Kinetic(),
        (VectorXd(2) << std::numbers::pi / 6, 2 * std::numbers::pi / 3).finished(),
-       (VectorXd(2) << std::numbers::pi / 2, std::numbers::pi / 4).finished(),
-       32},
-      {PaperPlanar3R(),
-       "planar3r",
-       {MetricKind::kCombined, 1.0, 1.0},
-       VectorXd::Zero(3),
-       (VectorXd(3) << 0.5, 0.4, -0.3).finished(),
-       64},
+       (VectorXd(2) << std::numbers::pi / 2, std::numbers::pi / 4).finished(), 32},
+      {PaperPlanar3R(), "planar3r", MetricSpec::Combined(1.0, 1.0), VectorXd::Zero(3),
+       (VectorXd(3) << 0.5, 0.4, -0.3).finished(), 64},
   };
   return cases[index];
 }
@@ -125,16 +120,16 @@ void BM_CoreTwoPoint(benchmark::State& state) {
   if (state.thread_index() == 0) latencies.Start();
   const Case& c = GetCase(state.range(0));
   const MetricPtr metric = *MakeRobotMetric(c.robot, c.spec);
-  TwoPointOptions options;
-  options.nodes = c.nodes;
-  options.limits = c.robot->limits();
+  TwoPointProblem problem;
+  problem.q0 = c.q0;
+  problem.q1 = c.q1;
+  problem.nodes = c.nodes;
+  problem.limits = c.robot->limits();
+  problem.sampling = Sampling::Count(kSamples);  // as the service does, end effector included
   for (auto _ : state) {
     const auto start = Clock::now();
-    auto result = SolveTwoPoint(*metric, c.q0, c.q1, options);
-    auto samples =
-        SampleTwoPoint(*metric, *result, c.q0, TimeScaling{1.0, 0.0}, Sampling::Count(kSamples));
-    AttachEndEffector(*c.robot, &*samples);
-    benchmark::DoNotOptimize(samples->back().q[0]);
+    auto result = SolveTwoPoint(*metric, problem);
+    benchmark::DoNotOptimize(result->samples.back().q[0]);
     latencies.Add(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
     if (result->outcome != TwoPointOutcome::kConverged) state.SkipWithError("not converged");
   }

@@ -8,8 +8,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include "geodesic/manifolds.h"
 #include "geodesic/metric.h"
-#include "geodesic/robot.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 #include "geodesic/shooting.h"
 
 namespace geodesic {
@@ -35,15 +37,14 @@ Case PaperCase(char which) {
 
 void RunShoot(benchmark::State& state, char which, double t_final, bool exact_samples) {
   const Case c = PaperCase(which);
-  ShootingOptions o;
-  o.t_final = t_final;
-  o.sampling = Sampling::Count(static_cast<int>(state.range(0)));
+  ShootingProblem problem{c.q0, c.qd0, t_final, Sampling::Count(static_cast<int>(state.range(0)))};
+  ShootingSettings o;
   o.rtol = 1e-10;
   o.atol = 1e-12;
   o.exact_samples = exact_samples;
   ShootingResult last;
   for (auto _ : state) {
-    StatusOr<ShootingResult> r = Shoot(*c.metric, c.q0, c.qd0, o);
+    StatusOr<ShootingResult> r = Shoot(*c.metric, problem, o);
     if (!r.ok()) {
       state.SkipWithError(r.status().ToString().c_str());
       return;

@@ -17,7 +17,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 #include "geodesic/shooting.h"
 #include "geodesic/two_point.h"
 
@@ -32,11 +34,10 @@ struct Problem {
 
 // Where the geodesic from q0 with v0_true is at s = 1 (rtol 1e-13): the BVP's target.
 VectorXd ShotTarget(const Problem& p) {
-  ShootingOptions o;
-  o.sampling = Sampling::Count(2);
+  ShootingSettings o;
   o.rtol = 1e-13;
   o.atol = 1e-15;
-  return Shoot(*p.metric, p.q0, p.v0_true, o)->samples.back().q;
+  return Shoot(*p.metric, {p.q0, p.v0_true, 1.0, Sampling::Count(2)}, o)->samples.back().q;
 }
 
 // Paper case (b), shot to s = 1 at rtol 1e-13: the BVP whose answer is v0 = (1, 1).
@@ -65,14 +66,18 @@ Problem Combined3R() {
 
 void Run(benchmark::State& state, const Problem& p, bool polish,
          TwoPointMethod method = TwoPointMethod::kAuto) {
-  TwoPointOptions options;
-  options.nodes = static_cast<int>(state.range(0));
+  TwoPointProblem problem;
+  problem.q0 = p.q0;
+  problem.q1 = p.q1;
+  problem.nodes = static_cast<int>(state.range(0));
+  problem.sampling.reset();  // the solve alone
+  TwoPointSettings options;
   options.polish = polish;
   options.method = method;
   TwoPointResult r;
   double newton = 0, ipopt = 0, polish_s = 0;
   for (auto _ : state) {
-    r = *SolveTwoPoint(*p.metric, p.q0, p.q1, options);
+    r = *SolveTwoPoint(*p.metric, problem, options);
     newton += r.timings.newton_s;
     ipopt += r.timings.ipopt_s;
     polish_s += r.timings.polish_s;
@@ -139,14 +144,18 @@ int Compare(int argc, char** argv) {
   q0 << std::atof(argv[2]), std::atof(argv[3]);
   q1 << std::atof(argv[4]), std::atof(argv[5]);
   const int reps = argc > 6 ? std::atoi(argv[6]) : 50;
-  TwoPointOptions options;
-  options.nodes = argc > 7 ? std::atoi(argv[7]) : 64;
+  TwoPointProblem problem;
+  problem.q0 = q0;
+  problem.q1 = q1;
+  problem.nodes = argc > 7 ? std::atoi(argv[7]) : 64;
+  problem.sampling.reset();
+  TwoPointSettings options;
   if (argc > 8 && std::strcmp(argv[8], "ipopt") == 0) options.method = TwoPointMethod::kIpopt;
   std::vector<double> times;
-  StatusOr<TwoPointResult> r = SolveTwoPoint(*metric, q0, q1, options);
+  StatusOr<TwoPointResult> r = SolveTwoPoint(*metric, problem, options);
   for (int i = 0; i < std::max(1, reps); ++i) {
     const double t0 = ProcessCpuSeconds();
-    r = SolveTwoPoint(*metric, q0, q1, options);
+    r = SolveTwoPoint(*metric, problem, options);
     times.push_back(ProcessCpuSeconds() - t0);
   }
   if (!r.ok()) {

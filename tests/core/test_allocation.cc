@@ -11,8 +11,10 @@
 #include <gtest/gtest.h>
 
 #include "geodesic/integrator.h"
+#include "geodesic/manifolds.h"
 #include "geodesic/metric.h"
-#include "geodesic/robot.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define GEODESIC_COUNT_ALLOCATIONS 0

@@ -8,12 +8,18 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "core/solver_args.h"
 #include "core/test_util.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 #include "geodesic/shooting.h"
 
 namespace geodesic {
 namespace {
+
+using testing::Shoot;
+using testing::ShootArgs;
 
 using testing::IsOk;
 using testing::RandomVector;
@@ -23,8 +29,8 @@ Eigen::Vector3d Embed(double theta, double phi) {
   return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
 }
 
-ShootingOptions Tight(double t_final, int samples) {
-  ShootingOptions o;
+ShootArgs Tight(double t_final, int samples) {
+  ShootArgs o;
   o.t_final = t_final;
   o.sampling = Sampling::Count(samples);
   o.rtol = 1e-12;

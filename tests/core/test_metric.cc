@@ -11,7 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "core/test_util.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 
 namespace geodesic {
 namespace {

@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "core/test_util.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 
 namespace geodesic {
 namespace {
@@ -131,17 +133,53 @@ TEST(PlanarArm, MetricsEqualJacobianProductsForGeneralArm) {
   }
 }
 
-TEST(PlanarArm, DefaultCombinedMetricMatchesFusedPass) {
-  // Robot::CombinedMetric's generic (two-evaluation) path must agree with PlanarArm's fused one.
+TEST(PlanarArm, WeightedMetricIsLinearInTheWeights) {
+  // The fused pass with weights (c, ρ², d) equals c·G + ρ²·J_ωᵀJ_ω + d·M evaluated one by one.
   const auto arm = *PlanarArm::Create("arm", {0.9, 1.3, 0.6}, {1.1, 0.4, 2.0});
   auto rng = SeededRng(77);
   const VectorXd q = RandomVector(rng, 3, -3, 3);
-  MetricEval fused, generic;
-  arm->CombinedMetric(q, 0.3, 2.5, 2, &fused);
-  arm->Robot::CombinedMetric(q, 0.3, 2.5, 2, &generic);
-  EXPECT_LT(RelativeMaxDiff(fused.g, generic.g), 1e-14);
-  for (int k = 0; k < 3; ++k) EXPECT_LT(RelativeMaxDiff(fused.dg[k], generic.dg[k]), 1e-14);
-  for (int k = 0; k < 9; ++k) EXPECT_LT(RelativeMaxDiff(fused.d2g[k], generic.d2g[k]), 1e-14);
+  MetricEval fused, g, rot, m;
+  arm->WeightedMetric(q, {0.3, 0.7, 2.5}, 2, &fused);
+  arm->WeightedMetric(q, {1.0, 0.0, 0.0}, 2, &g);
+  arm->WeightedMetric(q, {0.0, 1.0, 0.0}, 2, &rot);
+  arm->WeightedMetric(q, {0.0, 0.0, 1.0}, 2, &m);
+  EXPECT_LT(RelativeMaxDiff(fused.g, 0.3 * g.g + 0.7 * rot.g + 2.5 * m.g), 1e-14);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LT(RelativeMaxDiff(fused.dg[k], 0.3 * g.dg[k] + 2.5 * m.dg[k]), 1e-14);
+  }
+  for (int k = 0; k < 9; ++k) {
+    EXPECT_LT(RelativeMaxDiff(fused.d2g[k], 0.3 * g.d2g[k] + 2.5 * m.d2g[k]), 1e-14);
+  }
+  // The rotation term is J_ωᵀJ_ω, and G is J_vᵀJ_v, from the Jacobians the arm reports.
+  Eigen::Matrix3Xd jv, jw;
+  arm->EndEffectorJacobian(q, &jv, &jw);
+  EXPECT_LT(RelativeMaxDiff(rot.g, jw.transpose() * jw), 1e-15);
+  EXPECT_LT(RelativeMaxDiff(g.g, jv.transpose() * jv), 1e-14);
+}
+
+TEST(PlanarArm, JacobianAndChainPointsMatchForwardKinematics) {
+  const auto arm = *PlanarArm::Create("arm", {0.9, 1.3, 0.6}, {1.1, 0.4, 2.0});
+  auto rng = SeededRng(78);
+  const VectorXd q = RandomVector(rng, 3, -3, 3);
+  Eigen::Matrix3Xd jv, jw;
+  arm->EndEffectorJacobian(q, &jv, &jw);
+  const double h = 1e-6;
+  for (int k = 0; k < 3; ++k) {
+    VectorXd qp = q, qm = q;
+    qp[k] += h;
+    qm[k] -= h;
+    const Eigen::Vector3d fd =
+        (arm->EndEffectorPosition(qp) - arm->EndEffectorPosition(qm)) / (2 * h);
+    EXPECT_LT((jv.col(k) - fd).norm(), 1e-9) << "column " << k;
+  }
+  const std::vector<Eigen::Vector3d> points = arm->ChainPoints(q);
+  ASSERT_EQ(points.size(), 4u);
+  EXPECT_EQ(points.front(), Eigen::Vector3d::Zero());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT((points[static_cast<size_t>(i) + 1] - arm->TipPosition(q, i)).norm(), 1e-15);
+    EXPECT_NEAR((points[static_cast<size_t>(i) + 1] - points[static_cast<size_t>(i)]).norm(),
+                arm->lengths()[static_cast<size_t>(i)], 1e-15);
+  }
 }
 
 class ArmDerivatives : public ::testing::TestWithParam<MetricKind> {};
@@ -181,22 +219,22 @@ INSTANTIATE_TEST_SUITE_P(AllKinds, ArmDerivatives,
 TEST(PlanarArm, CreateRejectsBadParameters) {
   const double nan = std::nan("");
   EXPECT_THAT(PlanarArm::Create("a", {}, {}),
-              IsErrorWithField(StatusCode::kInvalidArgument, "lengths"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "link_lengths"));
   EXPECT_THAT(PlanarArm::Create("a", {1, 1}, {1}),
-              IsErrorWithField(StatusCode::kInvalidArgument, "masses"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "tip_masses"));
   EXPECT_THAT(PlanarArm::Create("a", {1, -1}, {1, 1}),
-              IsErrorWithField(StatusCode::kInvalidArgument, "lengths[1]"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "link_lengths[1]"));
   EXPECT_THAT(PlanarArm::Create("a", {0, 1}, {1, 1}),
-              IsErrorWithField(StatusCode::kInvalidArgument, "lengths[0]"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "link_lengths[0]"));
   EXPECT_THAT(PlanarArm::Create("a", {1, nan}, {1, 1}),
-              IsErrorWithField(StatusCode::kInvalidArgument, "lengths[1]"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "link_lengths[1]"));
   EXPECT_THAT(PlanarArm::Create("a", {1, 1}, {1, 0}),
-              IsErrorWithField(StatusCode::kInvalidArgument, "masses[1]"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "tip_masses[1]"));
   EXPECT_THAT(PlanarArm::Create("a", {1, 1}, {INFINITY, 1}),
-              IsErrorWithField(StatusCode::kInvalidArgument, "masses[0]"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "tip_masses[0]"));
   EXPECT_THAT(PlanarArm::Create("a", std::vector<double>(PlanarArm::kMaxJoints + 1, 1.0),
                                 std::vector<double>(PlanarArm::kMaxJoints + 1, 1.0)),
-              IsErrorWithField(StatusCode::kInvalidArgument, "lengths"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "link_lengths"));
   JointLimits bad = JointLimits::Unbounded(2, false);
   bad.lower[1] = 1.0;
   bad.upper[1] = 0.0;

@@ -10,11 +10,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/solver_args.h"
 #include "core/test_util.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 
 namespace geodesic {
 namespace {
+
+using testing::Shoot;
+using testing::ShootArgs;
 
 using ::testing::HasSubstr;
 using testing::IsErrorWithField;
@@ -30,9 +36,8 @@ MetricPtr Combined3R() {
   return *MakeRobotMetric(PaperPlanar3R(), {MetricKind::kCombined, 1.0, 1.0});
 }
 
-ShootingOptions Options(double t_final, int samples = 121, double rtol = 1e-10,
-                        double atol = 1e-12) {
-  ShootingOptions o;
+ShootArgs Options(double t_final, int samples = 121, double rtol = 1e-10, double atol = 1e-12) {
+  ShootArgs o;
   o.t_final = t_final;
   o.sampling = Sampling::Count(samples);
   o.rtol = rtol;
@@ -51,7 +56,7 @@ Eigen::Vector2d CaseAVelocity() {
   return {-std::sin(p1) - 2 * std::sin(p12), std::cos(p1) + 2 * std::cos(p12)};
 }
 
-TEST(ShootingOptions, DefaultsAreValid) { EXPECT_THAT(ShootingOptions{}.Validate(), IsOk()); }
+TEST(ShootingSettings, DefaultsAreValid) { EXPECT_THAT(ShootingSettings{}.Validate(), IsOk()); }
 
 TEST(Shoot, CaseAArcLengthGivesStraightLineAtConstantSpeed) {
   const Eigen::Vector2d r0 = CaseAStart(), v = CaseAVelocity();
@@ -60,8 +65,8 @@ TEST(Shoot, CaseAArcLengthGivesStraightLineAtConstantSpeed) {
   ASSERT_THAT(r, IsOk());
   ASSERT_EQ(r->outcome, ShootingOutcome::kCompleted) << r->message;
   ASSERT_EQ(r->samples.size(), 121u);
-  std::vector<Sample> samples = r->samples;
-  AttachEndEffector(*PaperPlanar2R(), &samples);
+  // Shoot fills the end effector from the metric's robot.
+  const std::vector<Sample>& samples = r->samples;
   const Eigen::Vector2d dir = v.normalized();
   double max_off_line = 0.0, max_speed_err = 0.0, max_pos_err = 0.0;
   for (const Sample& s : samples) {
@@ -154,7 +159,7 @@ TEST(Shoot, SampleCountDoesNotChangeSteps) {
 }
 
 TEST(Shoot, FixedStepSampling) {
-  ShootingOptions o = Options(1.0);
+  ShootArgs o = Options(1.0);
   o.sampling = Sampling::Step(0.3);
   const StatusOr<ShootingResult> r = Shoot(*Kinetic2R(), kQ0ab, kQd0ab, o);
   ASSERT_THAT(r, IsOk());
@@ -166,14 +171,14 @@ TEST(Shoot, FixedStepSampling) {
 }
 
 TEST(Shoot, ReportsWorkDone) {
-  ShootingOptions o = Options(3.0, 11);
+  ShootArgs o = Options(3.0, 11);
   o.exact_samples = false;
   const StatusOr<ShootingResult> r = Shoot(*Kinetic2R(), kQ0ab, kQd0ab, o);
   ASSERT_THAT(r, IsOk());
   EXPECT_GT(r->steps, 10);
   // One evaluation per stage (6 per attempt, +2 to start) plus one per sample and a final
-  // condition check, plus the definiteness check at q0.
-  EXPECT_EQ(r->metric_evaluations, 2 + 6 * (r->steps + r->rejected_steps) + 11 + 1 + 1);
+  // condition check. (The definiteness check at q0 belongs to the validation, before Run.)
+  EXPECT_EQ(r->metric_evaluations, 2 + 6 * (r->steps + r->rejected_steps) + 11 + 1);
   EXPECT_GT(r->seconds, 0.0);
   EXPECT_TRUE(r->message.empty());
   // Exact samples re-step to the 9 interior sample times (5 stages each); t_final is a step end.
@@ -186,7 +191,7 @@ TEST(Shoot, ReportsWorkDone) {
 TEST(Shoot, ExactSamplesAreAsAccurateAsSteps) {
   // Dense output alone carries a local error O(h⁵), about 10× the step error here; re-stepping
   // to the sample brings it down to the level of the steps (drift ~2e-11 at the step ends).
-  ShootingOptions o = Options(3.0, 301);
+  ShootArgs o = Options(3.0, 301);
   const auto drift = [&](bool exact) {
     o.exact_samples = exact;
     const StatusOr<ShootingResult> r = Shoot(*Kinetic2R(), kQ0ab, kQd0ab, o);
@@ -204,7 +209,7 @@ TEST(Shoot, ExactSamplesAreAsAccurateAsSteps) {
 TEST(Shoot, StopSignal) {
   StopSignal stop;
   stop.RequestCancel();
-  ShootingOptions o = Options(3.0);
+  ShootArgs o = Options(3.0);
   o.stop = &stop;
   StatusOr<ShootingResult> r = Shoot(*Kinetic2R(), kQ0ab, kQd0ab, o);
   ASSERT_THAT(r, IsOk());
@@ -224,10 +229,10 @@ TEST(Shoot, RejectsBadInputWithFieldNames) {
   const MetricPtr m = Kinetic2R();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  const auto shoot = [&](const VectorXd& q0, const VectorXd& qd0, const ShootingOptions& o) {
+  const auto shoot = [&](const VectorXd& q0, const VectorXd& qd0, const ShootArgs& o) {
     return Shoot(*m, q0, qd0, o);
   };
-  const ShootingOptions ok = Options(1.0);
+  const ShootArgs ok = Options(1.0);
   EXPECT_THAT(shoot(VectorXd::Zero(3), kQd0ab, ok),
               IsErrorWithField(StatusCode::kInvalidArgument, "q0"));
   EXPECT_THAT(shoot(kQ0ab, VectorXd::Zero(1), ok),
@@ -237,52 +242,46 @@ TEST(Shoot, RejectsBadInputWithFieldNames) {
   EXPECT_THAT(shoot(kQ0ab, (VectorXd(2) << inf, 0).finished(), ok),
               IsErrorWithField(StatusCode::kInvalidArgument, "qd0[0]"));
 
-  ShootingOptions o = ok;
+  ShootArgs o = ok;
   for (double t : {0.0, -1.0, nan, inf}) {
     o = ok;
     o.t_final = t;
-    EXPECT_THAT(shoot(kQ0ab, kQd0ab, o),
-                IsErrorWithField(StatusCode::kInvalidArgument, "options.t_final"))
+    EXPECT_THAT(shoot(kQ0ab, kQd0ab, o), IsErrorWithField(StatusCode::kInvalidArgument, "t_final"))
         << t;
   }
   for (double rtol : {0.0, -1e-8, 1.0, nan, 1e-20}) {
     o = ok;
     o.rtol = rtol;
-    EXPECT_THAT(shoot(kQ0ab, kQd0ab, o),
-                IsErrorWithField(StatusCode::kInvalidArgument, "options.rtol"))
+    EXPECT_THAT(shoot(kQ0ab, kQd0ab, o), IsErrorWithField(StatusCode::kInvalidArgument, "rtol"))
         << rtol;
   }
   for (double atol : {0.0, -1.0, nan, inf}) {
     o = ok;
     o.atol = atol;
-    EXPECT_THAT(shoot(kQ0ab, kQd0ab, o),
-                IsErrorWithField(StatusCode::kInvalidArgument, "options.atol"))
+    EXPECT_THAT(shoot(kQ0ab, kQd0ab, o), IsErrorWithField(StatusCode::kInvalidArgument, "atol"))
         << atol;
   }
   o = ok;
   o.max_steps = 0;
-  EXPECT_THAT(shoot(kQ0ab, kQd0ab, o),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.max_steps"));
+  EXPECT_THAT(shoot(kQ0ab, kQd0ab, o), IsErrorWithField(StatusCode::kInvalidArgument, "max_steps"));
   o = ok;
   o.min_rcond = -1;
-  EXPECT_THAT(shoot(kQ0ab, kQd0ab, o),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.min_rcond"));
+  EXPECT_THAT(shoot(kQ0ab, kQd0ab, o), IsErrorWithField(StatusCode::kInvalidArgument, "min_rcond"));
   o = ok;
   o.sampling = Sampling::Count(1);
   EXPECT_THAT(shoot(kQ0ab, kQd0ab, o),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.sampling.count"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "sampling.count"));
   o.sampling = Sampling::Count(static_cast<int>(Sampling::kMaxSamples + 1));
   EXPECT_THAT(shoot(kQ0ab, kQd0ab, o),
-              IsErrorWithField(StatusCode::kResourceExhausted, "options.sampling.count"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "sampling.count"));
   o.sampling = Sampling::Step(0.0);
-  EXPECT_THAT(shoot(kQ0ab, kQd0ab, o),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.sampling"));
+  EXPECT_THAT(shoot(kQ0ab, kQd0ab, o), IsErrorWithField(StatusCode::kInvalidArgument, "sampling"));
   o.sampling = Sampling::Step(-0.1);
   EXPECT_THAT(shoot(kQ0ab, kQd0ab, o),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.sampling.step"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "sampling.step"));
   o.sampling = Sampling::Step(1e-9);
   EXPECT_THAT(shoot(kQ0ab, kQd0ab, o),
-              IsErrorWithField(StatusCode::kResourceExhausted, "options.sampling.step"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "sampling.step"));
 }
 
 TEST(Shoot, RejectsSingularStartWithReason) {

@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "core/test_util.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 
 namespace geodesic {
 namespace {
@@ -46,29 +48,29 @@ TEST(Sampling, ValidateNamesTheField) {
   EXPECT_THAT(Sampling::Count(-5).Validate(1.0),
               IsErrorWithField(StatusCode::kInvalidArgument, "sampling.count"));
   EXPECT_THAT(Sampling::Count(static_cast<int>(Sampling::kMaxSamples) + 1).Validate(1.0),
-              IsErrorWithField(StatusCode::kResourceExhausted, "sampling.count"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "sampling.count"));
   EXPECT_THAT(Sampling::Count(static_cast<int>(Sampling::kMaxSamples)).Validate(1.0), IsOk());
   EXPECT_THAT(Sampling::Step(-1).Validate(1.0),
               IsErrorWithField(StatusCode::kInvalidArgument, "sampling.step"));
   EXPECT_THAT(Sampling::Step(nan).Validate(1.0),
               IsErrorWithField(StatusCode::kInvalidArgument, "sampling.step"));
   EXPECT_THAT(Sampling::Step(1e-300).Validate(1.0),
-              IsErrorWithField(StatusCode::kResourceExhausted, "sampling.step"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "sampling.step"));
   EXPECT_THAT(Sampling::Step(1e-7).Validate(1.0),
-              IsErrorWithField(StatusCode::kResourceExhausted, "sampling.step"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "sampling.step"));
   EXPECT_THAT(Sampling::Step(1e-6).Validate(0.999), IsOk());
   EXPECT_THAT(Sampling::Step(0.1).Validate(-1.0),
               IsErrorWithField(StatusCode::kInvalidArgument, "sampling.step"));
-  EXPECT_THAT(Sampling::Count(1).Validate(1.0, "options.sampling"),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.sampling.count"));
+  EXPECT_THAT(Sampling::Count(1).Validate(1.0, "sampling"),
+              IsErrorWithField(StatusCode::kInvalidArgument, "sampling.count"));
 }
 
-TEST(AttachEndEffector, UsesForwardKinematics) {
+TEST(AttachEndEffector, UsesTheMetricsRobot) {
   std::vector<Sample> samples(2);
   samples[0].q = Eigen::Vector2d(0.0, 0.0);
   samples[1].q = Eigen::Vector2d(M_PI / 2, -M_PI / 2);
   EXPECT_TRUE(std::isnan(samples[0].ee.x()));  // unset is NaN, never a plausible position
-  AttachEndEffector(*PaperPlanar2R(), &samples);
+  AttachEndEffector(**MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic}), &samples);
   EXPECT_NEAR((samples[0].ee - Eigen::Vector3d(2, 0, 0)).norm(), 0, 1e-15);
   EXPECT_NEAR((samples[1].ee - Eigen::Vector3d(1, 1, 0)).norm(), 0, 1e-15);
 }

@@ -6,12 +6,18 @@
 
 #include <gtest/gtest.h>
 
+#include "core/solver_args.h"
 #include "core/test_util.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 #include "geodesic/two_point.h"
 
 namespace geodesic {
 namespace {
+
+using testing::SolveArgs;
+using testing::SolveTwoPoint;
 
 using testing::IsErrorWithField;
 using testing::IsOk;
@@ -24,19 +30,19 @@ class TwoPointBadInput : public ::testing::Test {
   VectorXd q1_ = Vec({0.9, 1.4});
 };
 
-TEST(TwoPointOptions, DefaultsAreValid) { EXPECT_THAT(TwoPointOptions{}.Validate(3), IsOk()); }
+TEST(TwoPointSettings, DefaultsAreValid) { EXPECT_THAT(TwoPointSettings{}.Validate(), IsOk()); }
 
 TEST_F(TwoPointBadInput, NodesOutOfRange) {
-  TwoPointOptions options;
+  SolveArgs options;
   options.nodes = 1;
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.nodes"));
-  options.nodes = TwoPointOptions::kMaxNodes + 1;
+              IsErrorWithField(StatusCode::kInvalidArgument, "nodes"));
+  options.nodes = TwoPointProblem::kMaxNodes + 1;
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
-              IsErrorWithField(StatusCode::kResourceExhausted, "options.nodes"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "nodes"));
   options.nodes = -5;
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.nodes"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "nodes"));
 }
 
 TEST_F(TwoPointBadInput, NonFiniteAndWrongSizedEndpoints) {
@@ -53,7 +59,7 @@ TEST_F(TwoPointBadInput, NonFiniteAndWrongSizedEndpoints) {
 }
 
 TEST_F(TwoPointBadInput, EndpointsOutsideTheJointLimits) {
-  TwoPointOptions options;
+  SolveArgs options;
   JointLimits limits = JointLimits::Unbounded(2, false);
   limits.lower << -1.0, 0.0;
   limits.upper << 1.0, 1.0;
@@ -65,7 +71,7 @@ TEST_F(TwoPointBadInput, EndpointsOutsideTheJointLimits) {
   limits.lower[0] = std::numeric_limits<double>::quiet_NaN();
   options.limits = limits;
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.limits.lower[0]"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "limits.lower[0]"));
 }
 
 TEST_F(TwoPointBadInput, SingularMetricAtAnEndpoint) {
@@ -83,32 +89,32 @@ TEST_F(TwoPointBadInput, SingularMetricAtAnEndpoint) {
 }
 
 TEST_F(TwoPointBadInput, BadViasAndInitialGuesses) {
-  TwoPointOptions options;
+  SolveArgs options;
   options.nodes = 10;
   options.vias = {{10, Vec({0.5, 0.5})}};
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.vias[0].node"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "vias[0].node"));
   options.vias = {{3, Vec({0.5, 0.5})}, {3, Vec({0.6, 0.5})}};
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.vias[1].node"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "vias[1].node"));
   options.vias = {{3, Vec({0.5, std::numeric_limits<double>::quiet_NaN()})}};
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.vias[0].q[1]"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "vias[0].q[1]"));
   options.vias.clear();
   options.initial_guess.assign(5, q0_);
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.initial_guess"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "initial_guess"));
   options.initial_guess.assign(11, q0_);  // last node is not q1
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.initial_guess[10]"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "initial_guess[10]"));
   options.initial_guess.back() = q1_;
   options.initial_guess[4] = Vec({1.0});
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
-              IsErrorWithField(StatusCode::kInvalidArgument, "options.initial_guess[4]"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "initial_guess[4].q"));
 }
 
 TEST_F(TwoPointBadInput, BadTolerances) {
-  TwoPointOptions options;
+  SolveArgs options;
   options.tolerance = 0.0;
   EXPECT_THAT(SolveTwoPoint(*metric_, q0_, q1_, options),
               IsErrorWithField(StatusCode::kInvalidArgument, "options.tolerance"));
@@ -127,10 +133,10 @@ TEST_F(TwoPointBadInput, BadSampling) {
   ASSERT_THAT(result, IsOk());
   TimeScaling scaling;  // neither set
   EXPECT_THAT(SampleTwoPoint(*metric_, *result, q0_, scaling, Sampling::Count(10)),
-              IsErrorWithField(StatusCode::kInvalidArgument, "scaling"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "time_scaling"));
   scaling.duration = -1.0;
   EXPECT_THAT(SampleTwoPoint(*metric_, *result, q0_, scaling, Sampling::Count(10)),
-              IsErrorWithField(StatusCode::kInvalidArgument, "scaling.duration"));
+              IsErrorWithField(StatusCode::kInvalidArgument, "time_scaling.duration"));
   scaling.duration = 1.0;
   EXPECT_THAT(SampleTwoPoint(*metric_, *result, q0_, scaling, Sampling::Count(1)),
               IsErrorWithField(StatusCode::kInvalidArgument, "sampling.count"));
@@ -145,14 +151,14 @@ TEST_F(TwoPointBadInput, IterationLimitIsFlagged) {
        {std::pair{TwoPointMethod::kIpopt, "Maximum_Iterations_Exceeded"},
         std::pair{TwoPointMethod::kAuto, "Newton_Maximum_Iterations_Exceeded"}}) {
     SCOPED_TRACE(TwoPointMethodName(method));
-    TwoPointOptions options;
+    SolveArgs options;
     options.max_iterations = 1;
     options.polish = false;
     options.method = method;
     const auto r = SolveTwoPoint(*metric_, q0_, Vec({2.5, -1.0}), options);
     ASSERT_THAT(r, IsOk());
     EXPECT_EQ(r->outcome, TwoPointOutcome::kIterationLimit);
-    EXPECT_EQ(r->ipopt_status_name, status);
+    EXPECT_EQ(r->solver_status, status);
     EXPECT_FALSE(r->polished);
     EXPECT_FALSE(r->message.empty());
   }

@@ -7,13 +7,21 @@
 
 #include <gtest/gtest.h>
 
+#include "core/solver_args.h"
 #include "core/test_util.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 #include "geodesic/shooting.h"
 #include "geodesic/two_point.h"
 
 namespace geodesic {
 namespace {
+
+using testing::Shoot;
+using testing::ShootArgs;
+using testing::SolveArgs;
+using testing::SolveTwoPoint;
 
 using std::numbers::pi;
 using testing::IsOk;
@@ -77,7 +85,7 @@ TEST(TwoPoint, PoincareLengthMatchesHyperbolicDistance) {
 }
 
 ShootingResult ShootUnitInterval(const Metric& metric, const VectorXd& q0, const VectorXd& v0) {
-  ShootingOptions options;
+  ShootArgs options;
   options.t_final = 1.0;
   options.sampling = Sampling::Count(2);
   options.rtol = 1e-12;
@@ -115,14 +123,14 @@ TEST(TwoPoint, SolvingBackTheShotTargetRecoversTheInitialVelocity) {
 TEST(TwoPoint, UnpolishedNodeErrorIsSecondOrder) {
   const MetricPtr metric = RobotMetric(PaperPlanar2R(), MetricKind::kKinetic);
   const VectorXd q0 = Vec({pi / 6, 2 * pi / 3}), q1 = Vec({-1.0, 0.6});
-  TwoPointOptions exact_options;
+  SolveArgs exact_options;
   exact_options.nodes = 64;
   const auto exact = SolveTwoPoint(*metric, q0, q1, exact_options);
   ASSERT_THAT(exact, IsOk());
   ASSERT_TRUE(exact->polish_succeeded);
   std::vector<double> errors, estimates;
   for (int segments : {8, 16, 32, 64}) {
-    TwoPointOptions options;
+    SolveArgs options;
     options.nodes = segments;
     options.polish = false;
     const auto r = SolveTwoPoint(*metric, q0, q1, options);
@@ -166,7 +174,7 @@ TEST(TwoPointSample, PolishedSamplesHaveConstantMetricSpeed) {
 TEST(TwoPointSample, UnpolishedSamplesInterpolateTheNodes) {
   const MetricPtr metric = RobotMetric(PaperPlanar2R(), MetricKind::kKinetic);
   const VectorXd q0 = Vec({0.3, 1.0}), q1 = Vec({-0.4, 1.8});
-  TwoPointOptions options;
+  SolveArgs options;
   options.nodes = 32;
   options.polish = false;
   const auto result = SolveTwoPoint(*metric, q0, q1, options);

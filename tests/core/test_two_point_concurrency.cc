@@ -8,12 +8,18 @@
 
 #include <gtest/gtest.h>
 
+#include "core/solver_args.h"
 #include "core/test_util.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 #include "geodesic/two_point.h"
 
 namespace geodesic {
 namespace {
+
+using testing::SolveArgs;
+using testing::SolveTwoPoint;
 
 using testing::IsOk;
 using testing::Vec;
@@ -21,7 +27,7 @@ using testing::Vec;
 struct Case {
   MetricPtr metric;
   VectorXd q0, q1;
-  TwoPointOptions options;
+  SolveArgs options;
 };
 
 std::vector<Case> Cases() {
@@ -117,7 +123,7 @@ TEST(TwoPointStop, CancelInProgressCallbackStopsAtThatIteration) {
         std::pair{TwoPointMethod::kAuto, "Newton_User_Requested_Stop"}}) {
     SCOPED_TRACE(TwoPointMethodName(method));
     StopSignal stop;
-    TwoPointOptions options;
+    SolveArgs options;
     options.stop = &stop;
     options.method = method;
     options.tolerance = 1e-14;  // many iterations without the cancel
@@ -133,7 +139,7 @@ TEST(TwoPointStop, CancelInProgressCallbackStopsAtThatIteration) {
     EXPECT_EQ(r->iterations, kCancelAt);
     EXPECT_EQ(last_seen, kCancelAt);
     EXPECT_FALSE(r->polished);
-    EXPECT_EQ(r->ipopt_status_name, status);
+    EXPECT_EQ(r->solver_status, status);
   }
 }
 
@@ -141,7 +147,7 @@ TEST(TwoPointStop, PastDeadlineStopsBeforeTheFirstIteration) {
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
   StopSignal stop;
   stop.set_deadline(StopSignal::Clock::now() - std::chrono::milliseconds(1));
-  TwoPointOptions options;
+  SolveArgs options;
   options.stop = &stop;
   const auto r = SolveTwoPoint(*metric, Vec({0.0, 0.3}), Vec({1.0, 1.0}), options);
   ASSERT_THAT(r, IsOk());
@@ -153,7 +159,7 @@ TEST(TwoPointStop, PastDeadlineStopsBeforeTheFirstIteration) {
 TEST(TwoPointStop, CancelFromAnotherThreadEndsAWrapAroundSearch) {
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar3R(), {MetricKind::kKinetic});
   StopSignal stop;
-  TwoPointOptions options;
+  SolveArgs options;
   options.stop = &stop;
   options.nodes = 20000;  // slow enough to cancel mid-way
   options.limits = JointLimits::Unbounded(3, true);

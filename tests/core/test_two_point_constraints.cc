@@ -7,13 +7,19 @@
 
 #include <gtest/gtest.h>
 
-#include "../../core/src/two_point_energy_internal.h"
+#include "core/solver_args.h"
 #include "core/test_util.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 #include "geodesic/two_point.h"
+#include "two_point/energy.h"
 
 namespace geodesic {
 namespace {
+
+using testing::SolveArgs;
+using testing::SolveTwoPoint;
 
 using std::numbers::pi;
 using testing::IsOk;
@@ -44,7 +50,7 @@ std::vector<VectorXd> Clip(std::vector<VectorXd> nodes, const JointLimits& limit
 TEST(TwoPointLimits, ActiveLimitIsRespectedReportedAndOptimal) {
   const MetricPtr metric = Kinetic2R();
   const VectorXd q0 = Vec({0.0, 0.8}), q1 = Vec({2.5, 0.8});
-  TwoPointOptions options;
+  SolveArgs options;
   options.nodes = 48;
   const auto free = SolveTwoPoint(*metric, q0, q1, options);
   ASSERT_THAT(free, IsOk());
@@ -100,7 +106,7 @@ TEST(TwoPointLimits, InactiveLimitsStillPolish) {
   JointLimits limits = JointLimits::Unbounded(2, false);
   limits.lower << -3.0, -3.0;
   limits.upper << 3.0, 3.0;
-  TwoPointOptions options;
+  SolveArgs options;
   options.limits = limits;
   const auto r = SolveTwoPoint(*metric, Vec({0.1, 0.5}), Vec({0.9, 1.4}), options);
   ASSERT_THAT(r, IsOk());
@@ -111,7 +117,7 @@ TEST(TwoPointLimits, InactiveLimitsStillPolish) {
 TEST(TwoPointVias, ViaIsPinnedAndEachLegIsTheFreeDiscreteGeodesic) {
   const MetricPtr metric = Kinetic2R();
   const VectorXd q0 = Vec({0.0, 0.5}), via = Vec({1.0, 1.5}), q1 = Vec({0.4, 2.2});
-  TwoPointOptions options;
+  SolveArgs options;
   options.nodes = 40;
   options.vias = {{20, via}};
   const auto r = SolveTwoPoint(*metric, q0, q1, options);
@@ -121,7 +127,7 @@ TEST(TwoPointVias, ViaIsPinnedAndEachLegIsTheFreeDiscreteGeodesic) {
   EXPECT_EQ(r->nodes[20], via);
   EXPECT_TRUE(std::isfinite(r->discretization_error));
   // The energy decouples at a pinned node: the first leg is the 20-segment solution q0 -> via.
-  TwoPointOptions leg;
+  SolveArgs leg;
   leg.nodes = 20;
   leg.polish = false;
   const auto first = SolveTwoPoint(*metric, q0, via, leg);
@@ -136,7 +142,7 @@ TEST(TwoPointVias, ViaIsPinnedAndEachLegIsTheFreeDiscreteGeodesic) {
 TEST(TwoPointWrap, PeriodicJointTakesTheShortWayRound) {
   const MetricPtr metric = Kinetic2R();
   const VectorXd q0 = Vec({0.2, 1.0}), q1 = Vec({0.2 + 2 * pi - 0.6, 1.0});
-  TwoPointOptions options;
+  SolveArgs options;
   options.limits = JointLimits::Unbounded(2, /*periodic=*/true);
   const auto wrapped = SolveTwoPoint(*metric, q0, q1, options);
   ASSERT_THAT(wrapped, IsOk());
@@ -160,7 +166,7 @@ TEST(TwoPointWrap, NearlyOppositeTargetPicksTheShorterOfBothWays) {
   const MetricPtr metric = Kinetic2R();
   // Δq1 = 2.9 (< π) one way and 2π − 2.9 = 3.38 the other; the metric decides which is shorter.
   const VectorXd q0 = Vec({0.0, 0.3}), q1 = Vec({2.9, 2.4});
-  TwoPointOptions options;
+  SolveArgs options;
   options.limits = JointLimits::Unbounded(2, /*periodic=*/true);
   const auto r = SolveTwoPoint(*metric, q0, q1, options);
   ASSERT_THAT(r, IsOk());

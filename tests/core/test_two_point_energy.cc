@@ -7,11 +7,13 @@
 
 #include <gtest/gtest.h>
 
-#include "../../core/src/two_point_energy_internal.h"
-#include "../../core/src/two_point_ipopt_internal.h"
 #include "core/test_util.h"
 #include "geodesic/baseline.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
+#include "two_point/energy.h"
+#include "two_point/ipopt.h"
 
 namespace geodesic {
 namespace {
@@ -143,9 +145,12 @@ internal::IpoptRun RunChecker(const Metric& metric, std::mt19937_64& rng) {
   p.q1 = p.start.back();
   p.lower = VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
   p.upper = VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  const SolveControl control;
+  internal::IterationMonitor monitor(control);
   internal::IpoptSettings s;
   s.derivative_test = true;
   s.max_iterations = 1;
+  s.monitor = &monitor;
   return internal::SolveEnergyWithIpopt(p, s);
 }
 
@@ -172,7 +177,7 @@ TEST(TwoPointEnergy, MidpointRuleIsSecondOrder) {
   VectorXd q0(2), q1(2);
   q0 << std::numbers::pi / 6, 2 * std::numbers::pi / 3;
   q1 << -1.0, 0.6;
-  const BaselineResult exact = *JointInterpolationBaseline(*metric, q0, q1, nullptr, 2, 64);
+  const BaselineResult exact = *JointInterpolationBaseline(*metric, q0, q1, 2, 64);
   std::vector<double> errors;
   for (int segments : {8, 16, 32, 64}) {
     VectorXd x(2 * (segments + 1));

@@ -8,12 +8,18 @@
 
 #include <gtest/gtest.h>
 
+#include "core/solver_args.h"
 #include "core/test_util.h"
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 #include "geodesic/two_point.h"
 
 namespace geodesic {
 namespace {
+
+using testing::SolveArgs;
+using testing::SolveTwoPoint;
 
 using testing::IsOk;
 using testing::Vec;
@@ -37,8 +43,8 @@ std::vector<NamedCase> Cases() {
   };
 }
 
-TwoPointOptions Unpolished(TwoPointMethod method, int nodes) {
-  TwoPointOptions o;
+SolveArgs Unpolished(TwoPointMethod method, int nodes) {
+  SolveArgs o;
   o.method = method;
   o.nodes = nodes;
   o.polish = false;
@@ -49,11 +55,11 @@ TwoPointOptions Unpolished(TwoPointMethod method, int nodes) {
 
 // Moving the 2R shoulder from 0 to 2.5 at elbow 0.8 swings the elbow out of [0.6, 1.0] unless the
 // bound stops it: the bound becomes active.
-TwoPointOptions ElbowLimited() {
+SolveArgs ElbowLimited() {
   JointLimits limits = JointLimits::Unbounded(2, false);
   limits.lower[1] = 0.6;
   limits.upper[1] = 1.0;
-  TwoPointOptions o;
+  SolveArgs o;
   o.nodes = 24;
   o.limits = limits;
   return o;
@@ -79,7 +85,7 @@ TEST(TwoPointNewton, FindsTheSameDiscreteMinimizerAsIpopt) {
     EXPECT_EQ(ipopt->outcome, TwoPointOutcome::kConverged) << ipopt->message;
     EXPECT_EQ(newton->solver, "newton");
     EXPECT_EQ(ipopt->solver, "ipopt");
-    EXPECT_EQ(newton->ipopt_status_name, "Newton_Converged");
+    EXPECT_EQ(newton->solver_status, "Newton_Converged");
     EXPECT_LT(MaxNodeDistance(newton->nodes, ipopt->nodes), 1e-8);
     EXPECT_NEAR(newton->energy, ipopt->energy, 1e-10 * ipopt->energy);
     EXPECT_GT(newton->timings.newton_s, 0.0);
@@ -93,7 +99,7 @@ TEST(TwoPointNewton, ConvergesQuadratically) {
   for (const NamedCase& c : Cases()) {
     SCOPED_TRACE(c.name);
     std::vector<double> gnorm;
-    TwoPointOptions o = Unpolished(TwoPointMethod::kNewton, 64);
+    SolveArgs o = Unpolished(TwoPointMethod::kNewton, 64);
     o.tolerance = 1e-13;
     const auto r = SolveTwoPoint(*c.metric, c.q0, c.q1, o,
                                  [&](const SolverProgress& p) { gnorm.push_back(p.inf_du); });
@@ -116,9 +122,9 @@ TEST(TwoPointNewton, ConvergesQuadratically) {
 // Pinned nodes split the problem; Newton eliminates them and must agree with Ipopt.
 TEST(TwoPointNewton, ViasAgreeWithIpopt) {
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
-  TwoPointOptions newton = Unpolished(TwoPointMethod::kNewton, 30);
+  SolveArgs newton = Unpolished(TwoPointMethod::kNewton, 30);
   newton.vias = {{10, Vec({0.8, 1.9})}, {11, Vec({0.9, 1.8})}, {20, Vec({1.4, 1.0})}};
-  TwoPointOptions ipopt = newton;
+  SolveArgs ipopt = newton;
   ipopt.method = TwoPointMethod::kIpopt;
   const auto a = SolveTwoPoint(*metric, Vec({0.0, 0.5}), Vec({0.4, 2.2}), newton);
   const auto b = SolveTwoPoint(*metric, Vec({0.0, 0.5}), Vec({0.4, 2.2}), ipopt);
@@ -136,7 +142,7 @@ TEST(TwoPointNewton, ViasAgreeWithIpopt) {
 TEST(TwoPointNewton, ActiveBoundHandsOverToIpopt) {
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
   const VectorXd q0 = Vec({0.0, 0.8}), q1 = Vec({2.5, 0.8});
-  TwoPointOptions o = ElbowLimited();
+  SolveArgs o = ElbowLimited();
   const auto autos = SolveTwoPoint(*metric, q0, q1, o);
   o.method = TwoPointMethod::kIpopt;
   const auto ipopt = SolveTwoPoint(*metric, q0, q1, o);
@@ -152,7 +158,7 @@ TEST(TwoPointNewton, ActiveBoundHandsOverToIpopt) {
   EXPECT_LT(MaxNodeDistance(autos->nodes, ipopt->nodes), 1e-6);
   EXPECT_NEAR(autos->energy, ipopt->energy, 1e-9 * ipopt->energy);
   EXPECT_EQ(newton->outcome, TwoPointOutcome::kNumericalFailure);
-  EXPECT_EQ(newton->ipopt_status_name, "Newton_Blocked_By_Bound");
+  EXPECT_EQ(newton->solver_status, "Newton_Blocked_By_Bound");
   EXPECT_NE(newton->message.find("bound"), std::string::npos) << newton->message;
   for (const VectorXd& q : newton->nodes) {
     EXPECT_GE(q[1], 0.6);
@@ -163,7 +169,7 @@ TEST(TwoPointNewton, ActiveBoundHandsOverToIpopt) {
 // Progress numbering continues across the hand-over, so a stream never repeats an iteration.
 TEST(TwoPointNewton, ProgressIterationsIncreaseAcrossTheHandOver) {
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
-  const TwoPointOptions o = ElbowLimited();
+  const SolveArgs o = ElbowLimited();
   std::vector<int> seen;
   const auto r = SolveTwoPoint(*metric, Vec({0.0, 0.8}), Vec({2.5, 0.8}), o,
                                [&](const SolverProgress& p) { seen.push_back(p.iteration); });
@@ -179,7 +185,7 @@ TEST(TwoPointNewton, ProgressIterationsIncreaseAcrossTheHandOver) {
 // iteration cap, and say that it stopped on the floor.
 TEST(TwoPointNewton, StopsOnTheRoundOffFloorAndSaysSo) {
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar3R(), {MetricKind::kCombined, 1.0, 1.0});
-  TwoPointOptions o = Unpolished(TwoPointMethod::kNewton, 20000);
+  SolveArgs o = Unpolished(TwoPointMethod::kNewton, 20000);
   o.tolerance = 1e-13;
   const auto r = SolveTwoPoint(*metric, Vec({0.0, 0.0, 0.0}), Vec({0.318, 0.169, 0.192}), o);
   ASSERT_THAT(r, IsOk());
@@ -188,7 +194,7 @@ TEST(TwoPointNewton, StopsOnTheRoundOffFloorAndSaysSo) {
   EXPECT_LE(r->iterations, 15);
   // The floor is a real stationary point: the answer agrees with a coarser, well-resolved solve
   // to the discretization error (O(h²) between N and N/4 nodes at the common nodes).
-  TwoPointOptions coarse = Unpolished(TwoPointMethod::kNewton, 5000);
+  SolveArgs coarse = Unpolished(TwoPointMethod::kNewton, 5000);
   const auto c = SolveTwoPoint(*metric, Vec({0.0, 0.0, 0.0}), Vec({0.318, 0.169, 0.192}), coarse);
   ASSERT_THAT(c, IsOk());
   ASSERT_EQ(c->outcome, TwoPointOutcome::kConverged);

@@ -7,7 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "convert.h"
-#include "geodesic/robot.h"
+#include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
 #include "geodesic/shooting.h"
 #include "geodesic/two_point.h"
 #include "server_test_util.h"
@@ -44,10 +45,8 @@ TEST_P(PaperShootTest, StreamMatchesCoreShoot) {
               : GetParam() == 'b' ? MetricKind::kKinetic
                                   : MetricKind::kCombined;
   const MetricPtr metric = *MakeRobotMetric(robot, spec);
-  ShootingOptions options;
-  options.t_final = 1.0;
-  options.sampling = Sampling::Count(101);
-  const auto core = Shoot(*metric, Vec(request.q0()), Vec(request.qd0()), options);
+  const auto core =
+      Shoot(*metric, {Vec(request.q0()), Vec(request.qd0()), 1.0, Sampling::Count(101)});
   ASSERT_TRUE(core.ok());
   ASSERT_EQ(core->samples.size(), samples.size());
 
@@ -103,11 +102,11 @@ TEST(TwoPointRpc, MethodSelectsTheBackEnd) {
   const v1::TwoPointSummary& a = automatic.messages.back().summary();
   const v1::TwoPointSummary& b = ipopt.messages.back().summary();
   EXPECT_EQ(a.solver(), "newton");
-  EXPECT_EQ(a.ipopt_status(), "Newton_Converged");
+  EXPECT_EQ(a.solver_status(), "Newton_Converged");
   EXPECT_GT(a.timings().newton_seconds(), 0.0);
   EXPECT_EQ(a.timings().ipopt_seconds(), 0.0);
   EXPECT_EQ(b.solver(), "ipopt");
-  EXPECT_EQ(b.ipopt_status(), "Solve_Succeeded");
+  EXPECT_EQ(b.solver_status(), "Solve_Succeeded");
   EXPECT_GT(b.timings().ipopt_seconds(), 0.0);
   EXPECT_EQ(b.timings().newton_seconds(), 0.0);
   ASSERT_TRUE(a.polish_succeeded() && b.polish_succeeded());
@@ -136,13 +135,16 @@ TEST(TwoPointRpc, StreamMatchesCoreSolve) {
   EXPECT_EQ(summary.outcome(), v1::TWO_POINT_OUTCOME_CONVERGED) << summary.message();
   EXPECT_EQ(summary.nodes(), 32);
 
-  TwoPointOptions options;
-  options.nodes = 32;
-  options.limits = PaperPlanar2R()->limits();
+  TwoPointProblem problem;
+  problem.q0 = Vec(request.q0());
+  problem.q1 = Vec(request.q1());
+  problem.nodes = 32;
+  problem.limits = PaperPlanar2R()->limits();
+  problem.time_scaling = TimeScaling::Duration(2.0);
   MetricSpec spec;
   spec.kind = MetricKind::kKinetic;
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), spec);
-  const auto core = SolveTwoPoint(*metric, Vec(request.q0()), Vec(request.q1()), options);
+  const auto core = SolveTwoPoint(*metric, problem);
   ASSERT_TRUE(core.ok());
   EXPECT_NEAR(summary.length(), core->length, 1e-12 * core->length);
   EXPECT_NEAR(summary.energy(), core->energy, 1e-12 * core->energy);

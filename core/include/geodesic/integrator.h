@@ -31,6 +31,9 @@ enum class Dopri5Status {
   kDeadline,
 };
 
+/// What a status means, for messages: "integrator step size underflow", ...
+const char* Dopri5StatusDescription(Dopri5Status status);
+
 /// Right-hand side: computes ydot = f(t, y); returns false if f cannot be evaluated at y.
 using OdeRhs = std::function<bool(double t, const Eigen::VectorXd& y, Eigen::VectorXd* ydot)>;
 

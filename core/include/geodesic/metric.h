@@ -17,6 +17,8 @@
 
 namespace geodesic {
 
+class Robot;
+
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
@@ -60,6 +62,10 @@ class Metric {
   /// If g is rank deficient at every q by construction, says why; for example a planar 3-joint
   /// arm's arc-length metric has rank 2 < 3. std::nullopt for metrics that can be definite.
   virtual std::optional<std::string> StructuralRankDeficiency() const { return std::nullopt; }
+
+  /// The robot this metric is induced by, or nullptr (verification manifolds). Solvers use it
+  /// to report end-effector positions along their answers.
+  virtual const Robot* robot() const { return nullptr; }
 };
 
 using MetricPtr = std::shared_ptr<const Metric>;

@@ -3,12 +3,16 @@
 //
 // Integrator: Dormand–Prince 5(4) with FSAL, PI step-size control and 4th-order dense output
 // (Hairer, Nørsett, Wanner, "Solving ODEs I", II.4–II.6). Samples are computed inside the
-// accepted steps (see ShootingOptions::exact_samples), so sample count does not change the steps
+// accepted steps (see ShootingSettings::exact_samples), so sample count does not change the steps
 // taken.
+//
+// Fields in error Statuses are named as the service's ShootRequest names them ("q0[1]",
+// "t_final", "rtol", "sampling.count").
 
 #include <string>
 #include <vector>
 
+#include "geodesic/baseline.h"
 #include "geodesic/metric.h"
 #include "geodesic/status.h"
 #include "geodesic/stop.h"
@@ -16,10 +20,19 @@
 
 namespace geodesic {
 
-struct ShootingOptions {
+/// What to integrate: the start state, the span and where to sample it.
+struct ShootingProblem {
+  VectorXd q0;           ///< start configuration, dim n, finite; g must be definite here
+  VectorXd qd0;          ///< start velocity, dim n, finite
   double t_final = 1.0;  ///< integrate over [0, t_final], seconds; > 0
   Sampling sampling = Sampling::Count(101);
-  double rtol = 1e-10;  ///< relative tolerance per step, in (0, 1)
+  /// Samples of the joint-interpolation baseline to return (ShootingResult::baseline); 0: none.
+  int baseline_samples = 0;
+};
+
+/// How to integrate.
+struct ShootingSettings {
+  double rtol = 1e-10;  ///< relative tolerance per step, in [1e-14, 1)
   double atol = 1e-12;  ///< absolute tolerance per step, > 0
   long max_steps = 1'000'000;
   /// How samples between steps are computed. true: one Dormand–Prince step from the start of
@@ -29,9 +42,8 @@ struct ShootingOptions {
   bool exact_samples = true;
   /// Stop with kSingularity when the reciprocal condition number of g drops below this.
   double min_rcond = 1e-10;
-  const StopSignal* stop = nullptr;  ///< optional; checked once per step
 
-  /// Names the offending field, e.g. "options.rtol".
+  /// Names the offending field: "rtol", "atol", "max_steps", "min_rcond".
   Status Validate() const;
 };
 
@@ -54,11 +66,39 @@ struct ShootingResult {
   long rejected_steps = 0;
   long metric_evaluations = 0;
   double seconds = 0.0;  ///< wall time of the solve
+  /// With baseline_samples > 0, the paper's comparison: joint interpolation from q0 to the last
+  /// sample, under the same metric (with end-effector positions when the metric has a robot).
+  /// Empty path when not asked for or when it cannot be evaluated (a singular point on the
+  /// chord).
+  BaselineResult baseline;
 };
 
-/// Validates input (sizes, finiteness, options, positive definiteness at q0) and returns an
-/// error Status for bad input; otherwise integrates and reports how it ended in the result.
-StatusOr<ShootingResult> Shoot(const Metric& metric, const VectorRef& q0, const VectorRef& qd0,
-                               const ShootingOptions& options);
+/// A validated initial-value problem, ready to integrate. Immutable; Run() is const and
+/// thread-safe. Holds a reference to the metric, which must outlive it.
+class ShootingSolver {
+ public:
+  /// Validates the problem and the settings (sizes, finiteness, span, sampling, tolerances,
+  /// positive definiteness at q0) and returns an error Status for bad input.
+  static StatusOr<ShootingSolver> Create(const Metric& metric, ShootingProblem problem,
+                                         ShootingSettings settings = {});
+
+  /// Integrates and reports how it ended in the result (never an error). `stop` is checked once
+  /// per step and may be null.
+  ShootingResult Run(const StopSignal* stop = nullptr) const;
+
+  const ShootingProblem& problem() const { return problem_; }
+
+ private:
+  ShootingSolver(const Metric& metric, ShootingProblem problem, ShootingSettings settings)
+      : metric_(&metric), problem_(std::move(problem)), settings_(settings) {}
+  const Metric* metric_;
+  ShootingProblem problem_;
+  ShootingSettings settings_;
+};
+
+/// Create() and Run() in one call.
+StatusOr<ShootingResult> Shoot(const Metric& metric, const ShootingProblem& problem,
+                               const ShootingSettings& settings = {},
+                               const StopSignal* stop = nullptr);
 
 }  // namespace geodesic

@@ -3,6 +3,7 @@
 // can fail returns a Status or a StatusOr<T>. The server maps StatusCode to a gRPC status code
 // and Status::field() to a google.rpc.BadRequest field violation.
 
+#include <cassert>
 #include <optional>
 #include <string>
 #include <utility>
@@ -72,20 +73,23 @@ inline Status InternalError(std::string message) {
 template <typename T>
 class StatusOr {
  public:
-  StatusOr(T value) : value_(std::move(value)) {}             // NOLINT: implicit by design
-  StatusOr(Status status) : status_(std::move(status)) {}     // NOLINT: implicit by design
+  StatusOr(T value) : value_(std::move(value)) {}          // NOLINT: implicit by design
+  StatusOr(Status status) : status_(std::move(status)) {}  // NOLINT: implicit by design
 
   bool ok() const { return value_.has_value(); }
   const Status& status() const { return status_; }  ///< OK when a value is held.
-  const T& value() const& { return *value_; }
-  T& value() & { return *value_; }
-  T&& value() && { return std::move(*value_); }
-  const T& operator*() const& { return *value_; }
-  T& operator*() & { return *value_; }
-  const T* operator->() const { return &*value_; }
-  T* operator->() { return &*value_; }
+  const T& value() const& { return Checked(), *value_; }
+  T& value() & { return Checked(), *value_; }
+  T&& value() && { return Checked(), std::move(*value_); }
+  const T& operator*() const& { return Checked(), *value_; }
+  T& operator*() & { return Checked(), *value_; }
+  const T* operator->() const { return Checked(), &*value_; }
+  T* operator->() { return Checked(), &*value_; }
 
  private:
+  // Reading the value of an error is a bug in the caller: asserted in debug and sanitizer builds.
+  void Checked() const { assert(value_.has_value() && "StatusOr: value() of an error"); }
+
   std::optional<T> value_;
   Status status_;
 };
@@ -93,8 +97,8 @@ class StatusOr {
 }  // namespace geodesic
 
 /// Propagates a non-OK Status from an expression.
-#define GEODESIC_RETURN_IF_ERROR(expr)            \
-  do {                                            \
-    ::geodesic::Status geodesic_status_ = (expr); \
+#define GEODESIC_RETURN_IF_ERROR(expr)                   \
+  do {                                                   \
+    ::geodesic::Status geodesic_status_ = (expr);        \
     if (!geodesic_status_.ok()) return geodesic_status_; \
   } while (false)

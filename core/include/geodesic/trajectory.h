@@ -10,8 +10,6 @@
 
 namespace geodesic {
 
-class Robot;
-
 /// One sample of a trajectory.
 struct Sample {
   double t = 0.0;
@@ -28,20 +26,23 @@ struct Sample {
 struct Sampling {
   int count = 0;
   double step = 0.0;
+  /// Cap on the number of samples (a per-request cap: the server sets its own, <= kMaxSamples).
+  long max_samples = kMaxSamples;
 
   static Sampling Count(int n) { return Sampling{n, 0.0}; }
   static Sampling Step(double h) { return Sampling{0, h}; }
 
-  /// Upper bound on samples accepted by Times() (a request cap; the server may set lower).
+  /// Upper bound on max_samples.
   static constexpr long kMaxSamples = 1'000'000;
 
-  /// Validates against span T > 0; names "sampling.count" / "sampling.step".
+  /// Validates against span T > 0; names "<prefix>.count" / "<prefix>.step". More samples than
+  /// max_samples is kInvalidArgument ("... more than the cap of N"): retrying never helps.
   Status Validate(double t_final, const std::string& prefix = "sampling") const;
   /// The sample times, increasing, first 0 and last t_final. Requires Validate() OK.
   std::vector<double> Times(double t_final) const;
 };
 
-/// Fills Sample::ee from the robot's forward kinematics.
-void AttachEndEffector(const Robot& robot, std::vector<Sample>* samples);
+/// Fills Sample::ee from the forward kinematics of the metric's robot (none: left NaN).
+void AttachEndEffector(const Metric& metric, std::vector<Sample>* samples);
 
 }  // namespace geodesic

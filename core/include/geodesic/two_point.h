@@ -1,16 +1,23 @@
 #pragma once
 // Two-point geodesics: the shortest path between q0 and q1 under a metric, as the minimizer of
-// the discretized curve energy (midpoint rule, second order), solved by Ipopt with exact
-// gradient and block-tridiagonal Hessian, then polished by Newton shooting to full precision.
+// the discretized curve energy (midpoint rule, second order), found by Newton's method on its
+// block-tridiagonal Hessian (Ipopt where a joint bound is active), then polished by Newton
+// shooting to full precision, and sampled in time.
+//
+// The problem (what to connect, on which grid, within which bounds, sampled how) is apart from
+// the solver settings (how hard to try). Fields in error Statuses are named as the service's
+// SolveTwoPointRequest names them: "q1[0]", "nodes", "limits.lower[2]", "vias[1].node",
+// "initial_guess[3].q[0]", "options.tolerance", "time_scaling.duration", "sampling.count".
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "geodesic/baseline.h"
+#include "geodesic/joint_limits.h"
 #include "geodesic/metric.h"
-#include "geodesic/robot.h"
 #include "geodesic/status.h"
 #include "geodesic/stop.h"
 #include "geodesic/trajectory.h"
@@ -23,25 +30,50 @@ struct ViaPoint {
   VectorXd q;
 };
 
+/// Time law of the sampled answer: a total duration, or a constant metric speed √(q̇ᵀgq̇).
+/// Exactly one is > 0.
+struct TimeScaling {
+  double duration = 0.0;      ///< seconds, > 0; or
+  double metric_speed = 0.0;  ///< > 0; the duration is length / metric_speed
+
+  static TimeScaling Duration(double seconds) { return {seconds, 0.0}; }
+  static TimeScaling MetricSpeed(double speed) { return {0.0, speed}; }
+  /// Names "time_scaling", "time_scaling.duration", "time_scaling.metric_speed".
+  Status Validate() const;
+  /// The duration of a path of this length (the one place where it is resolved). Errors name
+  /// time_scaling.metric_speed when the length is not finite and > 0 or the duration overflows.
+  StatusOr<double> DurationFor(double length) const;
+};
+
+/// What to connect.
+struct TwoPointProblem {
+  VectorXd q0, q1;  ///< dim n, finite, inside the limits
+  int nodes = 64;   ///< N: number of segments; nodes q_0..q_N. 2 <= N <= kMaxNodes
+  static constexpr int kMaxNodes = 100'000;
+  /// Hard bounds on every node; unset: unbounded and periodic. Periodic joints may be wrapped.
+  std::optional<JointLimits> limits;
+  std::vector<ViaPoint> vias;
+  /// Optional initial guess: nodes+1 configurations (first and last equal to q0, q1).
+  std::vector<VectorXd> initial_guess;
+  TimeScaling time_scaling = TimeScaling::Duration(1.0);
+  /// Where to sample the answer in time; unset: no samples (lengths only).
+  std::optional<Sampling> sampling = Sampling::Count(101);
+};
+
 /// Which back end minimizes the discrete energy.
 enum class TwoPointMethod {
   /// Newton's method on the block-tridiagonal Hessian while no joint bound blocks it (fast, no
   /// lock), continued by Ipopt from its last iterate when a step reaches a bound or Newton fails.
-  /// Metrics without exact second derivatives (max_order() < 2) always use Ipopt.
+  /// Metrics without exact second derivatives (max_order() < 2) use Ipopt with a quasi-Newton
+  /// Hessian.
   kAuto,
   kIpopt,   ///< Ipopt only (interior point; handles active bounds)
   kNewton,  ///< Newton only; a blocked or failed Newton run is reported as it is
 };
 const char* TwoPointMethodName(TwoPointMethod method);
 
-struct TwoPointOptions {
-  int nodes = 64;  ///< N: number of segments; nodes q_0..q_N. 2 <= N <= kMaxNodes
-  static constexpr int kMaxNodes = 100'000;
-  /// Hard bounds on every node. Empty vectors mean unbounded; periodic joints may be wrapped.
-  std::optional<JointLimits> limits;
-  std::vector<ViaPoint> vias;
-  /// Optional initial guess: nodes+1 configurations (first and last must equal q0, q1).
-  std::vector<VectorXd> initial_guess;
+/// How hard to try (the service's TwoPointSolverOptions, fields "options.*").
+struct TwoPointSettings {
   /// Stationarity tolerance: Ipopt's tol (scaled NLP error), for Newton the gradient max-norm
   /// (the same quantity when no bound is active).
   double tolerance = 1e-10;
@@ -50,9 +82,24 @@ struct TwoPointOptions {
   double polish_tolerance = 1e-10;  ///< endpoint residual target for the polish
   bool try_wraparound = true;       ///< consider q1 + 2πk for periodic joints
   TwoPointMethod method = TwoPointMethod::kAuto;
-  const StopSignal* stop = nullptr;
 
-  Status Validate(int n) const;  ///< names "options.nodes", "options.vias[2].node", ...
+  Status Validate() const;  ///< names "options.tolerance", ...
+};
+
+/// One Newton or Ipopt iteration, for progress reporting (Newton: inf_pr = 0, inf_du = the
+/// gradient max-norm).
+struct SolverProgress {
+  int iteration = 0;
+  double objective = 0.0;
+  double inf_pr = 0.0;
+  double inf_du = 0.0;
+};
+using ProgressCallback = std::function<void(const SolverProgress&)>;
+
+/// The caller's hold on a running solve. Both may be empty.
+struct SolveControl {
+  const StopSignal* stop = nullptr;  ///< checked once per iteration and integrator step
+  ProgressCallback progress;         ///< called after every Newton or Ipopt iteration
 };
 
 enum class TwoPointOutcome {
@@ -65,36 +112,28 @@ enum class TwoPointOutcome {
 };
 const char* TwoPointOutcomeName(TwoPointOutcome outcome);
 
-/// One Newton or Ipopt iteration, for progress reporting (Newton: inf_pr = 0, inf_du = the
-/// gradient max-norm).
-struct SolverProgress {
-  int iteration = 0;
-  double objective = 0.0;
-  double inf_pr = 0.0;
-  double inf_du = 0.0;
-};
-using ProgressCallback = std::function<void(const SolverProgress&)>;
-
 /// Wall-clock seconds. newton_s is the Newton back end (metric evaluations included); ipopt_s
 /// covers OptimizeTNLP (it includes metric_s, the time spent in the energy/gradient/Hessian
-/// callbacks, and excludes ipopt_wait_s, the time waiting for the process-wide Ipopt lock). All but
-/// total_s are those of the chosen wrap-around candidate; total_s is the whole call (every
-/// candidate, the error estimate and the baseline).
+/// callbacks, and excludes ipopt_wait_s, the time waiting for the process-wide Ipopt lock). All
+/// of these are those of the chosen wrap-around candidate; solve_s is the whole solve (every
+/// candidate, the error estimate and the baseline), sampling_s the time sampling after it.
 struct TwoPointTimings {
-  double setup_s = 0.0, newton_s = 0.0, ipopt_s = 0.0, polish_s = 0.0, total_s = 0.0;
+  double setup_s = 0.0, newton_s = 0.0, ipopt_s = 0.0, polish_s = 0.0, solve_s = 0.0;
+  double sampling_s = 0.0;
   double ipopt_wait_s = 0.0, metric_s = 0.0;
 };
 
 struct TwoPointResult {
   TwoPointOutcome outcome = TwoPointOutcome::kNumericalFailure;
+  /// Why, when not converged; otherwise notes worth reading (a round-off floor, a skipped
+  /// polish).
   std::string message;
-  /// The back end(s) that produced the discrete solution: "newton", "ipopt", or "newton+ipopt"
-  /// (Newton until a step reached a bound, then Ipopt from there).
+  /// The back end(s) that produced the discrete solution: "newton", "ipopt", "newton+ipopt"
+  /// (Newton until a step reached a bound, then Ipopt from there), or "none" (every node fixed).
   std::string solver;
-  int ipopt_status = 0;  ///< Ipopt::ApplicationReturnStatus value (0 when Ipopt did not run)
-  /// Status of the last back end: Ipopt's (e.g. "Solve_Succeeded") or Newton's
-  /// (e.g. "Newton_Converged").
-  std::string ipopt_status_name;
+  /// Status of the last back end in its own terms: Ipopt's (e.g. "Solve_Succeeded") or
+  /// Newton's (e.g. "Newton_Converged").
+  std::string solver_status;
   int iterations = 0;           ///< Newton plus Ipopt iterations
   std::vector<VectorXd> nodes;  ///< q_0 .. q_N of the discrete solution (after polish: resampled)
   VectorXd q1_target;           ///< the target actually reached (q1 + 2πk after wrap-around)
@@ -111,28 +150,49 @@ struct TwoPointResult {
   /// When not polished: estimate of the discretization error of the nodes (N vs N/2).
   double discretization_error = std::numeric_limits<double>::quiet_NaN();
   BaselineResult baseline;  ///< joint interpolation q0 -> q1_target under the same metric
+  /// The answer sampled in time (none without a sampling), with end-effector positions when the
+  /// metric has a robot; duration is the span they cover (0 when not sampled).
+  std::vector<Sample> samples;
+  double duration = 0.0;
   TwoPointTimings timings;
 };
 
-/// Validates the input and returns an error Status for bad input (sizes, NaN, q0/q1 outside the
-/// limits, N out of range, singular metric at an endpoint). Otherwise solves and reports the
-/// outcome in the result; an unconverged answer is flagged, never passed off as a geodesic.
-/// Thread-safe: concurrent calls are allowed. The Ipopt solves themselves (MUMPS keeps global
-/// state) are serialized by one process-wide lock; validation, polish, baseline and sampling run in
-/// parallel. Each thread keeps up to two IpoptApplications for reuse.
-StatusOr<TwoPointResult> SolveTwoPoint(const Metric& metric, const VectorRef& q0,
-                                       const VectorRef& q1, const TwoPointOptions& options,
-                                       const ProgressCallback& progress = {});
+/// A validated two-point problem with its settings, ready to solve. Immutable; Solve() is const
+/// and thread-safe. Holds a reference to the metric, which must outlive it.
+class TwoPointSolver {
+ public:
+  /// Validates everything that can be checked before solving: sizes, NaN, N, limits, vias,
+  /// initial guess, time scaling and sampling (against a known duration), settings, q0/q1
+  /// inside the limits, and positive definiteness of the metric at both ends.
+  static StatusOr<TwoPointSolver> Create(const Metric& metric, TwoPointProblem problem,
+                                         TwoPointSettings settings = {});
 
-/// Time scaling of a two-point solution: total duration, or constant metric speed √(q̇ᵀgq̇).
-struct TimeScaling {
-  double duration = 0.0;      ///< seconds, > 0; or
-  double metric_speed = 0.0;  ///< > 0; duration = length / metric_speed
-  Status Validate() const;
+  /// Solves, reports the outcome in the result (an unconverged answer is flagged, never passed
+  /// off as a geodesic) and samples it. Errors only when no image of q1 has a definite metric,
+  /// or when a converged answer cannot be sampled as asked (e.g. a metric speed that asks for
+  /// more samples than the cap). The Ipopt solves themselves (MUMPS keeps global state) are
+  /// serialized by one process-wide lock; everything else runs in parallel.
+  StatusOr<TwoPointResult> Solve(const SolveControl& control = {}) const;
+
+  const TwoPointProblem& problem() const { return problem_; }
+  const TwoPointSettings& settings() const { return settings_; }
+  const Metric& metric() const { return *metric_; }
+
+ private:
+  TwoPointSolver(const Metric& metric, TwoPointProblem problem, TwoPointSettings settings);
+  const Metric* metric_;
+  TwoPointProblem problem_;
+  TwoPointSettings settings_;
 };
 
-/// Samples the solved geodesic in time: q(t) = q(s = t/T), q̇ = q'(s)/T. Uses the exact
-/// geodesic (shooting from v0) when polished, otherwise interpolates the nodes.
+/// Create() and Solve() in one call.
+StatusOr<TwoPointResult> SolveTwoPoint(const Metric& metric, const TwoPointProblem& problem,
+                                       const TwoPointSettings& settings = {},
+                                       const SolveControl& control = {});
+
+/// Samples a solved geodesic in time: q(t) = q(s = t/T), q̇ = q'(s)/T, with T from the time
+/// scaling. Uses the exact geodesic (shooting from v0) when polished, otherwise interpolates
+/// the nodes. Attaches end-effector positions when the metric has a robot.
 StatusOr<std::vector<Sample>> SampleTwoPoint(const Metric& metric, const TwoPointResult& result,
                                              const VectorRef& q0, const TimeScaling& scaling,
                                              const Sampling& sampling);

@@ -5,7 +5,7 @@
 
 #include <Eigen/Geometry>
 
-#include "geodesic/robot.h"
+#include "geodesic/manifolds.h"
 
 namespace geodesic {
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/format.h"
 #include "geodesic/robot.h"
 
 namespace geodesic {
@@ -31,26 +32,27 @@ Status Sampling::Validate(double t_final, const std::string& prefix) const {
       return InvalidArgumentError(prefix + ".count",
                                   "must be >= 2 (both ends), got " + std::to_string(count));
     }
-    if (count > kMaxSamples) {
-      return ResourceExhaustedError(
-          prefix + ".count",
-          "at most " + std::to_string(kMaxSamples) + " samples, got " + std::to_string(count));
+    if (count > max_samples) {
+      return InvalidArgumentError(prefix + ".count", "asks for " + std::to_string(count) +
+                                                         " samples, more than the cap of " +
+                                                         std::to_string(max_samples));
     }
     return OkStatus();
   }
   if (!std::isfinite(step) || step <= 0.0) {
     return InvalidArgumentError(prefix + ".step",
-                                "must be finite and > 0, got " + std::to_string(step));
+                                "must be finite and > 0, got " + internal::FormatDouble(step));
   }
   if (!(t_final > 0.0) || !std::isfinite(t_final)) {
     return InvalidArgumentError(prefix + ".step", "needs a finite time span > 0");
   }
   const double samples = StepSampleCount(t_final, step) + 1.0;
-  if (!(samples <= static_cast<double>(kMaxSamples))) {
-    return ResourceExhaustedError(
-        prefix + ".step", "step " + std::to_string(step) + " over " + std::to_string(t_final) +
-                              " s gives " + std::to_string(samples) +
-                              " samples, more than the cap of " + std::to_string(kMaxSamples));
+  if (!(samples <= static_cast<double>(max_samples))) {
+    return InvalidArgumentError(
+        prefix + ".step", "step " + internal::FormatDouble(step) + " over " +
+                              internal::FormatDouble(t_final) + " s gives " +
+                              internal::FormatDouble(samples) + " samples, more than the cap of " +
+                              std::to_string(max_samples));
   }
   return OkStatus();
 }
@@ -70,9 +72,11 @@ std::vector<double> Sampling::Times(double t_final) const {
   return times;
 }
 
-void AttachEndEffector(const Robot& robot, std::vector<Sample>* samples) {
+void AttachEndEffector(const Metric& metric, std::vector<Sample>* samples) {
+  const Robot* robot = metric.robot();
+  if (robot == nullptr) return;
   for (Sample& s : *samples) {
-    if (s.q.size() == robot.dof()) s.ee = robot.EndEffectorPosition(s.q);
+    if (s.q.size() == robot->dof()) s.ee = robot->EndEffectorPosition(s.q);
   }
 }
 

@@ -40,6 +40,33 @@ constexpr double kFacMax = 10.0;  // h_new <= 10 h
 // Shrink factor after the right-hand side could not be evaluated at a stage.
 constexpr double kRhsFailureShrink = 0.25;
 
+// f at a stage, counted; a failed or non-finite evaluation is a failed stage.
+bool EvaluateStage(const OdeRhs& f, double t, const VectorXd& y, VectorXd* out, long* counter) {
+  ++*counter;
+  return f(t, y, out) && out->allFinite();
+}
+
+// The stages k2..k6 of one Dormand–Prince step of size h from (t, y) with k1 = f(t, y), and the
+// fifth-order solution y1 = y + h Σ b_i k_i. False when f fails at a stage. ytmp is scratch.
+struct Stages {
+  VectorXd k2, k3, k4, k5, k6;
+};
+bool TakeStages(const OdeRhs& f, double t, const VectorXd& y, double h, const VectorXd& k1,
+                Stages* k, VectorXd* y1, VectorXd* ytmp, long* counter) {
+  *ytmp = y + h * kA21 * k1;
+  if (!EvaluateStage(f, t + kC2 * h, *ytmp, &k->k2, counter)) return false;
+  *ytmp = y + h * (kA31 * k1 + kA32 * k->k2);
+  if (!EvaluateStage(f, t + kC3 * h, *ytmp, &k->k3, counter)) return false;
+  *ytmp = y + h * (kA41 * k1 + kA42 * k->k2 + kA43 * k->k3);
+  if (!EvaluateStage(f, t + kC4 * h, *ytmp, &k->k4, counter)) return false;
+  *ytmp = y + h * (kA51 * k1 + kA52 * k->k2 + kA53 * k->k3 + kA54 * k->k4);
+  if (!EvaluateStage(f, t + kC5 * h, *ytmp, &k->k5, counter)) return false;
+  *ytmp = y + h * (kA61 * k1 + kA62 * k->k2 + kA63 * k->k3 + kA64 * k->k4 + kA65 * k->k5);
+  if (!EvaluateStage(f, t + h, *ytmp, &k->k6, counter)) return false;
+  *y1 = y + h * (kA71 * k1 + kA73 * k->k3 + kA74 * k->k4 + kA75 * k->k5 + kA76 * k->k6);
+  return true;
+}
+
 class DenseStep final : public Dopri5Step {
  public:
   VectorXd r1, r2, r3, r4, r5;  // Hairer's continuous extension (r1 = y(t0))
@@ -58,19 +85,10 @@ class DenseStep final : public Dopri5Step {
     const double h = t - t0;
     if (!(h > 0.0)) return r1;
     if (t >= t1) return r1 + r2;  // the accepted step itself
-    VectorXd k2, k3, k4, k5, k6;
-    const auto eval = [&](double tt, const VectorXd& yy, VectorXd* out) {
-      ++*rhs_evaluations;
-      return (*f)(tt, yy, out) && out->allFinite();
-    };
-    const bool ok =
-        eval(t0 + kC2 * h, r1 + h * kA21 * k1, &k2) &&
-        eval(t0 + kC3 * h, r1 + h * (kA31 * k1 + kA32 * k2), &k3) &&
-        eval(t0 + kC4 * h, r1 + h * (kA41 * k1 + kA42 * k2 + kA43 * k3), &k4) &&
-        eval(t0 + kC5 * h, r1 + h * (kA51 * k1 + kA52 * k2 + kA53 * k3 + kA54 * k4), &k5) &&
-        eval(t0 + h, r1 + h * (kA61 * k1 + kA62 * k2 + kA63 * k3 + kA64 * k4 + kA65 * k5), &k6);
-    if (!ok) return Interpolate(t);
-    return r1 + h * (kA71 * k1 + kA73 * k3 + kA74 * k4 + kA75 * k5 + kA76 * k6);
+    Stages k;
+    VectorXd y1, ytmp;
+    if (!TakeStages(*f, t0, r1, h, k1, &k, &y1, &ytmp, rhs_evaluations)) return Interpolate(t);
+    return y1;
   }
 };
 
@@ -87,6 +105,26 @@ double ErrorNorm(const VectorXd& e, const VectorXd& y0, const VectorXd& y1, doub
 }
 
 }  // namespace
+
+const char* Dopri5StatusDescription(Dopri5Status status) {
+  switch (status) {
+    case Dopri5Status::kCompleted:
+      return "completed";
+    case Dopri5Status::kRhsFailed:
+      return "the right-hand side cannot be evaluated (the metric is singular there)";
+    case Dopri5Status::kStepLimit:
+      return "integrator step limit";
+    case Dopri5Status::kStepUnderflow:
+      return "integrator step size underflow";
+    case Dopri5Status::kNonFinite:
+      return "non-finite state";
+    case Dopri5Status::kCancelled:
+      return "cancelled";
+    case Dopri5Status::kDeadline:
+      return "deadline exceeded";
+  }
+  return "unknown";
+}
 
 Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& y0, double t_final,
                              const Dopri5Options& options, const StepObserver& observer) {
@@ -107,11 +145,11 @@ Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& 
   const double h_max = options.h_max > 0.0 ? std::min(options.h_max, span) : span;
   const Eigen::Index n = y0.size();
 
-  VectorXd y = y0, y1(n), ytmp(n), k1(n), k2(n), k3(n), k4(n), k5(n), k6(n), k7(n), err(n);
+  VectorXd y = y0, y1(n), ytmp(n), k1(n), k7(n), err(n);
+  Stages k;
   double t = t0;
   const auto eval = [&](double tt, const VectorXd& yy, VectorXd* out) {
-    ++result.rhs_evaluations;
-    return f(tt, yy, out) && out->allFinite();
+    return EvaluateStage(f, tt, yy, out, &result.rhs_evaluations);
   };
   if (!eval(t, y, &k1)) {
     result.status = Dopri5Status::kRhsFailed;
@@ -128,8 +166,8 @@ Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& 
     h = std::min(h, h_max);
     ytmp = y + h * k1;
     double der2 = 0.0;
-    if (eval(t + h, ytmp, &k2)) {
-      der2 = std::sqrt(((k2 - k1).array() / sk.array()).square().mean()) / h;
+    if (eval(t + h, ytmp, &k7)) {
+      der2 = std::sqrt(((k7 - k1).array() / sk.array()).square().mean()) / h;
     }
     const double der12 = std::max(std::abs(der2), dnf);
     const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 0.2);
@@ -168,29 +206,8 @@ Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& 
     }
 
     // Stages; a failed or non-finite evaluation rejects the step with a smaller h.
-    bool ok = true;
-    ytmp = y + h * kA21 * k1;
-    ok = ok && eval(t + kC2 * h, ytmp, &k2);
-    if (ok) {
-      ytmp = y + h * (kA31 * k1 + kA32 * k2);
-      ok = eval(t + kC3 * h, ytmp, &k3);
-    }
-    if (ok) {
-      ytmp = y + h * (kA41 * k1 + kA42 * k2 + kA43 * k3);
-      ok = eval(t + kC4 * h, ytmp, &k4);
-    }
-    if (ok) {
-      ytmp = y + h * (kA51 * k1 + kA52 * k2 + kA53 * k3 + kA54 * k4);
-      ok = eval(t + kC5 * h, ytmp, &k5);
-    }
-    if (ok) {
-      ytmp = y + h * (kA61 * k1 + kA62 * k2 + kA63 * k3 + kA64 * k4 + kA65 * k5);
-      ok = eval(t + h, ytmp, &k6);
-    }
-    if (ok) {
-      y1 = y + h * (kA71 * k1 + kA73 * k3 + kA74 * k4 + kA75 * k5 + kA76 * k6);
-      ok = eval(t + h, y1, &k7);
-    }
+    const bool ok =
+        TakeStages(f, t, y, h, k1, &k, &y1, &ytmp, &result.rhs_evaluations) && eval(t + h, y1, &k7);
     if (!ok) {
       ++result.rejected;
       last_rejected = true;
@@ -202,7 +219,7 @@ Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& 
       continue;
     }
 
-    err = h * (kE1 * k1 + kE3 * k3 + kE4 * k4 + kE5 * k5 + kE6 * k6 + kE7 * k7);
+    err = h * (kE1 * k1 + kE3 * k.k3 + kE4 * k.k4 + kE5 * k.k5 + kE6 * k.k6 + kE7 * k7);
     const double e = ErrorNorm(err, y, y1, rtol, atol);
     if (!std::isfinite(e)) {
       ++result.rejected;
@@ -233,7 +250,7 @@ Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& 
         dense.r2 = y1 - y;
         dense.r3 = h * k1 - dense.r2;
         dense.r4 = dense.r2 - h * k7 - dense.r3;
-        dense.r5 = h * (kD1 * k1 + kD3 * k3 + kD4 * k4 + kD5 * k5 + kD6 * k6 + kD7 * k7);
+        dense.r5 = h * (kD1 * k1 + kD3 * k.k3 + kD4 * k.k4 + kD5 * k.k5 + kD6 * k.k6 + kD7 * k7);
         dense.k1 = k1;
       }
       k1.swap(k7);  // FSAL

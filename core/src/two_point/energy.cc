@@ -1,7 +1,9 @@
-#include "two_point_energy_internal.h"
+#include "two_point/energy.h"
 
 #include <algorithm>
 #include <cmath>
+
+#include "common/check.h"
 
 namespace geodesic::internal {
 
@@ -25,6 +27,9 @@ void DiscreteEnergy::SetNodes(const Eigen::Ref<const Eigen::VectorXd>& x) {
 
 void DiscreteEnergy::Ensure(int order) {
   if (evaluated_order_ >= order) return;
+  GEODESIC_DCHECK(order <= metric_.max_order(),
+                  "the energy's derivatives need the metric's derivatives of the same order");
+  GEODESIC_DCHECK(x_.size() == (segments_ + 1) * n_, "SetNodes() before evaluating");
   if (order == 2 && hessian_.empty()) {
     const size_t block = static_cast<size_t>(n_) * n_;
     hessian_storage_.resize(3 * block * segments_);

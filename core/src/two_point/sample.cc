@@ -48,33 +48,25 @@ StatusOr<std::vector<Sample>> SampleTwoPoint(const Metric& metric, const TwoPoin
   if (result.nodes.size() < 2) {
     return InvalidArgumentError("result.nodes", "the result holds no solution nodes");
   }
-  for (size_t k = 0; k < result.nodes.size(); ++k) {
-    GEODESIC_RETURN_IF_ERROR(ValidateFiniteVector(result.nodes[k], metric.dim(),
-                                                  "result.nodes[" + std::to_string(k) + "]"));
-  }
-  if (!(std::isfinite(result.length) && result.length > 0.0) && scaling.metric_speed > 0.0) {
-    return FailedPreconditionError("scaling.metric_speed",
-                                   "the path has zero or unknown length; give a duration instead");
-  }
-  const double duration =
-      scaling.duration > 0.0 ? scaling.duration : result.length / scaling.metric_speed;
-  GEODESIC_RETURN_IF_ERROR(sampling.Validate(duration));
-
-  if (result.polish_succeeded) {
-    GEODESIC_RETURN_IF_ERROR(ValidateFiniteVector(result.v0, metric.dim(), "result.v0"));
-    ShootingOptions shoot;
-    shoot.t_final = duration;
-    shoot.sampling = sampling;
-    StatusOr<ShootingResult> shot = Shoot(metric, q0, result.v0 / duration, shoot);
-    if (!shot.ok()) return shot.status();
-    if (shot->outcome != ShootingOutcome::kCompleted) {
-      return FailedPreconditionError("result.v0",
-                                     "re-shooting the geodesic failed: " + shot->message);
-    }
-    return std::move(shot->samples);
-  }
+  StatusOr<double> duration_or = scaling.DurationFor(result.length);
+  if (!duration_or.ok()) return duration_or.status();
+  const double duration = *duration_or;
+  GEODESIC_RETURN_IF_ERROR(sampling.Validate(duration, "sampling"));
 
   std::vector<Sample> samples;
+  if (result.polish_succeeded) {
+    ShootingProblem shot;
+    shot.q0 = q0;
+    shot.qd0 = result.v0 / duration;
+    shot.t_final = duration;
+    shot.sampling = sampling;
+    StatusOr<ShootingResult> r = Shoot(metric, shot);
+    if (!r.ok()) return r.status();
+    if (r->outcome != ShootingOutcome::kCompleted) {
+      return FailedPreconditionError("", "re-shooting the polished geodesic failed: " + r->message);
+    }
+    return std::move(r->samples);
+  }
   const std::vector<double> times = sampling.Times(duration);
   samples.reserve(times.size());
   MetricEval eval;
@@ -89,6 +81,7 @@ StatusOr<std::vector<Sample>> SampleTwoPoint(const Metric& metric, const TwoPoin
     sample.speed_sq = sample.qd.dot(eval.g * sample.qd);
     samples.push_back(std::move(sample));
   }
+  AttachEndEffector(metric, &samples);
   return samples;
 }
 

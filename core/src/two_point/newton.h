@@ -24,33 +24,14 @@
 
 #include <Eigen/Core>
 
-#include "geodesic/stop.h"
-#include "geodesic/two_point.h"
-#include "two_point_ipopt_internal.h"
+#include "two_point/backend.h"
 
 namespace geodesic::internal {
 
-using NewtonSettings = EnergySolverSettings;
-
-enum class NewtonStatus {
-  kConverged,
-  kIterationLimit,
-  kStopped,  ///< the stop signal fired (stop_reason says which)
-  kBlocked,  ///< a step would leave the joint box: continue with Ipopt
-  kFailed,   ///< no descent possible (non-finite values, line search failure)
-};
-const char* NewtonStatusName(NewtonStatus status);
-
-struct NewtonRun {
-  NewtonStatus status = NewtonStatus::kFailed;
-  std::string message;
-  int iterations = 0;
-  StopReason stop_reason = StopReason::kNone;
-  std::vector<Eigen::VectorXd> nodes;  ///< segments+1 nodes of the last iterate
-  double seconds = 0.0;
-};
-
-/// Requires problem.metric->max_order() >= 2 (exact Hessian). Never throws; thread-safe.
-NewtonRun SolveEnergyWithNewton(const EnergyProblem& problem, const NewtonSettings& settings);
+/// Minimizes the discrete energy by Newton's method. Requires problem.metric->max_order() >= 2
+/// (exact Hessian). Never throws; thread-safe. A step that would leave the joint box, or a run
+/// that finds no descent, ends with hand_over set (status "Newton_Blocked_By_Bound" /
+/// "Newton_Failed", outcome kNumericalFailure) and the last feasible iterate in nodes.
+BackendRun SolveEnergyWithNewton(const EnergyProblem& problem, const BackendSettings& settings);
 
 }  // namespace geodesic::internal

@@ -1,6 +1,7 @@
 // Ipopt back end of the two-point solver; see two_point_ipopt_internal.h.
 
-#include <chrono>
+#include "two_point/ipopt.h"
+
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -13,19 +14,15 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
-#include "two_point_energy_internal.h"
-#include "two_point_ipopt_internal.h"
+#include "common/check.h"
+#include "common/clock.h"
+#include "two_point/energy.h"
 
 namespace geodesic::internal {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using Ipopt::Index;
 using Ipopt::Number;
-
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
 
 // Never destroyed: thread-local application holders lock it during their own destruction at
 // thread exit, which may come after static destructors of other translation units.
@@ -148,6 +145,7 @@ class EnergyNlp : public Ipopt::TNLP {
     fixed_.assign(static_cast<size_t>(p_->segments + 1), nullptr);
     for (const ViaPoint& via : p_->vias) fixed_[static_cast<size_t>(via.node)] = &via.q;
     initialized_ = false;
+    stop_reason_ = StopReason::kNone;
   }
 
   // Problems with equal keys have the same Ipopt structure: sizes, Hessian pattern, which
@@ -258,17 +256,12 @@ class EnergyNlp : public Ipopt::TNLP {
                              Number inf_du, Number, Number, Number, Number, Number, Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     run_->iterations = iter;
-    // A continued run's first point is the last one already reported.
-    const bool reported = iter == 0 && s_->continued;
-    if (s_->progress != nullptr && *s_->progress && !reported) {
-      (*s_->progress)(SolverProgress{s_->first_iteration + iter, obj_value, inf_pr, inf_du});
-    }
-    if (s_->stop != nullptr) {
-      run_->stop_reason = s_->stop->Check();
-      if (run_->stop_reason != StopReason::kNone) return false;
-    }
-    return true;
+    stop_reason_ = s_->monitor->Iteration(iter, obj_value, inf_pr, inf_du);
+    return stop_reason_ == StopReason::kNone;
   }
+
+  /// Why the last solve was stopped by the caller (kNone when it was not).
+  StopReason stop_reason() const { return stop_reason_; }
 
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
                          const Number*, Index, const Number*, const Number*, Number obj_value,
@@ -279,7 +272,7 @@ class EnergyNlp : public Ipopt::TNLP {
     for (int k = 1; k < p_->segments; ++k) {
       run_->nodes[static_cast<size_t>(k)] = Eigen::Map<const Eigen::VectorXd>(x + (k - 1) * n_, n_);
     }
-    run_->energy = obj_value;
+    (void)obj_value;
     bool active = false;
     for (Index v = 0; v < n && !active; ++v) {
       const int node = v / n_ + 1, joint = v % n_;
@@ -289,7 +282,6 @@ class EnergyNlp : public Ipopt::TNLP {
       if (std::isfinite(hi) && hi - x[v] <= 1e-7 * (1.0 + std::abs(hi))) active = true;
     }
     run_->bound_active = active;
-    run_->metric_evaluations = energy_->metric_evaluations();
   }
 
  private:
@@ -304,6 +296,7 @@ class EnergyNlp : public Ipopt::TNLP {
     initialized_ = true;
   }
 
+  StopReason stop_reason_ = StopReason::kNone;
   const EnergyProblem* p_ = nullptr;
   const IpoptSettings* s_ = nullptr;
   IpoptRun* run_ = nullptr;
@@ -352,9 +345,7 @@ int ParseDerivativeErrors(const std::string& text) {
   return static_cast<int>(std::strtol(text.c_str() + at + sizeof(kDetected) - 1, nullptr, 10));
 }
 
-}  // namespace
-
-const char* IpoptStatusName(int status) {
+const char* IpoptStatusName(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
     case Ipopt::Solve_Succeeded:
       return "Solve_Succeeded";
@@ -398,7 +389,28 @@ const char* IpoptStatusName(int status) {
   return "Unknown_Ipopt_Status";
 }
 
+TwoPointOutcome OutcomeOf(Ipopt::ApplicationReturnStatus status, StopReason stop) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level:
+      return TwoPointOutcome::kConverged;
+    case Ipopt::Maximum_Iterations_Exceeded:
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return TwoPointOutcome::kIterationLimit;
+    case Ipopt::Infeasible_Problem_Detected:
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return TwoPointOutcome::kInfeasible;
+    case Ipopt::User_Requested_Stop:
+      return OutcomeFromStop(stop);
+    default:
+      return TwoPointOutcome::kNumericalFailure;
+  }
+}
+
+}  // namespace
+
 IpoptRun SolveEnergyWithIpopt(const EnergyProblem& problem, const IpoptSettings& settings) {
+  GEODESIC_DCHECK(settings.monitor != nullptr, "every back-end run reports to a monitor");
   IpoptRun run;
   static thread_local ThreadCache cache;
   const std::string key = EnergyNlp::StructureKey(problem);
@@ -435,7 +447,7 @@ IpoptRun SolveEnergyWithIpopt(const EnergyProblem& problem, const IpoptSettings&
     const Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(nlp);
     status = reoptimize ? app->ReOptimizeTNLP(tnlp) : app->OptimizeTNLP(tnlp);
     if (Ipopt::IsValid(app->Statistics())) run.iterations = app->Statistics()->IterationCount();
-    run.ipopt_s = Seconds(t_start, Clock::now());
+    run.seconds = Seconds(t_start, Clock::now());
   }
   if (slot != nullptr) {
     // Reuse the structure only after a solve that got as far as running the algorithm.
@@ -443,8 +455,11 @@ IpoptRun SolveEnergyWithIpopt(const EnergyProblem& problem, const IpoptSettings&
     slot->nlp = reusable ? Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)) : nullptr;
     slot->key = reusable ? key : std::string();
   }
-  run.status = static_cast<int>(status);
-  run.status_name = IpoptStatusName(run.status);
+  run.status = IpoptStatusName(status);
+  run.outcome = OutcomeOf(status, nlp->stop_reason());
+  if (run.outcome != TwoPointOutcome::kConverged) {
+    run.message = std::string("Ipopt stopped without converging: ") + run.status;
+  }
   if (settings.derivative_test) {
     run.journal = journal->text;
     run.derivative_errors = ParseDerivativeErrors(run.journal);

@@ -1,139 +1,26 @@
 // Newton shooting polish; see two_point_polish_internal.h.
 
+#include "two_point/polish.h"
+
 #include <cmath>
 #include <limits>
-#include <optional>
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "common/format.h"
 #include "geodesic/integrator.h"
-#include "two_point_polish_internal.h"
+#include "integrate/geodesic_ode.h"
 
 namespace geodesic::internal {
-namespace {
-
-// Geodesic acceleration a(q, v) and its Jacobians, from g a = r with
-//   r = -(Σ_j ∂_j g v_j) v + ½ [vᵀ ∂_m g v]_m,
-//   ∂a/∂q_l = g⁻¹ (∂r/∂q_l - ∂_l g a),  ∂a/∂v = g⁻¹ ∂r/∂v.
-// All scratch is preallocated: this runs six times per integrator step.
-class VariationalRhs {
- public:
-  explicit VariationalRhs(const Metric& metric) : metric_(metric), n_(metric.dim()) {
-    const int n = n_;
-    eval_.Resize(n, 2);
-    s_.resize(n, n);
-    drq_.resize(n, n);
-    drv_.resize(n, n);
-    dgv_.resize(n, n);
-    aq_.resize(n, n);
-    av_.resize(n, n);
-    r_.resize(n);
-    a_.resize(n);
-    tmp_.resize(n);
-  }
-
-  // y = [q, v, vec(Φq), vec(Φv)] with Φ = ∂(q, v)/∂v0 (n×n each, column-major).
-  bool operator()(const Eigen::VectorXd& y, Eigen::VectorXd* ydot) {
-    const int n = n_;
-    const auto q = y.segment(0, n);
-    const auto v = y.segment(n, n);
-    metric_.Evaluate(q, 2, &eval_);
-    llt_.compute(eval_.g);
-    if (llt_.info() != Eigen::Success || CholeskyRcond(llt_) < 1e-13) return false;
-    s_.setZero();
-    for (int j = 0; j < n; ++j) {
-      s_ += eval_.dg[j] * v[j];
-      dgv_.col(j).noalias() = eval_.dg[j] * v;  // column j: ∂_j g v
-    }
-    r_.noalias() = -s_ * v;
-    for (int m = 0; m < n; ++m) r_[m] += 0.5 * v.dot(dgv_.col(m));
-    a_ = llt_.solve(r_);
-    for (int l = 0; l < n; ++l) {
-      auto col = drq_.col(l);
-      col.noalias() = -eval_.dg[l] * a_;
-      for (int j = 0; j < n; ++j) col.noalias() -= (eval_.d2g[l * n + j] * v) * v[j];
-      for (int m = 0; m < n; ++m) {
-        tmp_.noalias() = eval_.d2g[l * n + m] * v;
-        col[m] += 0.5 * v.dot(tmp_);
-      }
-      // ∂r/∂v_l = -∂_l g v - S e_l + [(∂_m g v)_l]_m
-      drv_.col(l) = -dgv_.col(l) - s_.col(l) + dgv_.row(l).transpose();
-    }
-    aq_ = llt_.solve(drq_);
-    av_ = llt_.solve(drv_);
-    ydot->resize(y.size());
-    ydot->segment(0, n) = v;
-    ydot->segment(n, n) = a_;
-    const Eigen::Map<const Eigen::MatrixXd> phi_q(y.data() + 2 * n, n, n);
-    const Eigen::Map<const Eigen::MatrixXd> phi_v(y.data() + 2 * n + n * n, n, n);
-    Eigen::Map<Eigen::MatrixXd>(ydot->data() + 2 * n, n, n) = phi_v;
-    Eigen::Map<Eigen::MatrixXd> dphi_v(ydot->data() + 2 * n + n * n, n, n);
-    dphi_v.noalias() = aq_ * phi_q;
-    dphi_v.noalias() += av_ * phi_v;
-    return ydot->allFinite();
-  }
-
- private:
-  const Metric& metric_;
-  int n_;
-  MetricEval eval_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::MatrixXd s_, drq_, drv_, dgv_, aq_, av_;
-  Eigen::VectorXd r_, a_, tmp_;
-};
-
-const char* Dopri5StatusReason(Dopri5Status status) {
-  switch (status) {
-    case Dopri5Status::kCompleted:
-      return "completed";
-    case Dopri5Status::kRhsFailed:
-      return "the metric became singular along the geodesic";
-    case Dopri5Status::kStepLimit:
-      return "integrator step limit";
-    case Dopri5Status::kStepUnderflow:
-      return "integrator step size underflow";
-    case Dopri5Status::kNonFinite:
-      return "non-finite state";
-    case Dopri5Status::kCancelled:
-      return "cancelled";
-    case Dopri5Status::kDeadline:
-      return "deadline exceeded";
-  }
-  return "unknown";
-}
-
-}  // namespace
 
 ShotResult ShootGeodesic(const Metric& metric, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
                          double rtol, bool with_jacobian, const StopSignal* stop, int segments) {
   const int n = metric.dim();
   ShotResult shot;
-  Eigen::VectorXd y0 = Eigen::VectorXd::Zero(with_jacobian ? 2 * n + 2 * n * n : 2 * n);
-  y0.segment(0, n) = q0;
-  y0.segment(n, n) = v0;
-  OdeRhs f;
-  std::optional<VariationalRhs> variational;
-  GeometryWorkspace ws;
-  Eigen::VectorXd acc(n);
-  if (with_jacobian) {
-    Eigen::Map<Eigen::MatrixXd>(y0.data() + 2 * n + n * n, n, n).setIdentity();
-    variational.emplace(metric);
-    f = [&variational](double, const Eigen::VectorXd& y, Eigen::VectorXd* ydot) {
-      return (*variational)(y, ydot);
-    };
-  } else {
-    f = [&](double, const Eigen::VectorXd& y, Eigen::VectorXd* ydot) {
-      double rcond = 0.0;
-      if (!GeodesicAcceleration(metric, y.head(n), y.tail(n), &ws, &acc, &rcond) || rcond < 1e-13) {
-        return false;
-      }
-      ydot->resize(2 * n);
-      ydot->head(n) = y.tail(n);
-      ydot->tail(n) = acc;
-      return true;
-    };
-  }
+  // The same singularity cut-off as the re-shot that samples the answer (SampleTwoPoint), so
+  // that a geodesic the polish accepts can always be sampled.
+  GeodesicOde ode(metric, kGeodesicMinRcond, with_jacobian);
+  const Eigen::VectorXd y0 = ode.InitialState(q0, v0);
   Dopri5Options opt;
   opt.rtol = rtol;
   opt.atol = rtol * 1e-2;
@@ -154,13 +41,13 @@ ShotResult ShootGeodesic(const Metric& metric, const Eigen::VectorXd& q0, const 
       return true;
     };
   }
-  const Dopri5Result res = IntegrateDopri5(f, 0.0, y0, 1.0, opt, observer);
+  const Dopri5Result res = IntegrateDopri5(ode.AsRhs(), 0.0, y0, 1.0, opt, observer);
   shot.stopped = res.status == Dopri5Status::kCancelled  ? StopReason::kCancelled
                  : res.status == Dopri5Status::kDeadline ? StopReason::kDeadline
                                                          : StopReason::kNone;
   if (res.status != Dopri5Status::kCompleted || res.t_reached < 1.0) {
-    shot.why = std::string("shooting failed at s = ") + std::to_string(res.t_reached) + ": " +
-               Dopri5StatusReason(res.status);
+    shot.why = "shooting failed at s = " + FormatDouble(res.t_reached) + ": " +
+               Dopri5StatusDescription(res.status);
     return shot;
   }
   shot.ok = true;
@@ -244,9 +131,8 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
       // not, the guess is not in its basin (the discrete path hugs a bound the exact geodesic
       // would cross, say): stop early instead of spending the iteration budget.
       if (norm > 0.5 * previous && !jac_fresh_enough && ++slow_steps >= kMaxSlowSteps) {
-        out.message = "Newton shooting is not converging (endpoint residual " +
-                      std::to_string(norm) + " after " + std::to_string(out.iterations) +
-                      " iterations)";
+        out.message = "Newton shooting is not converging (endpoint residual " + FormatDouble(norm) +
+                      " after " + std::to_string(out.iterations) + " iterations)";
         return out;
       }
     } else if (it > 0 && step_previous.size() > 0 && step_previous.norm() > 1e-14) {
@@ -255,7 +141,7 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
       out.v0 = v_previous + step_previous;
       jac_fresh_enough = false;
       if (step_previous.norm() > 1e-6 * (1.0 + v_previous.norm())) continue;
-      out.message = "Newton shooting stalled at endpoint residual " + std::to_string(previous);
+      out.message = "Newton shooting stalled at endpoint residual " + FormatDouble(previous);
       out.v0 = v_previous;
       return out;
     } else {
@@ -264,8 +150,8 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
     }
     if (out.iterations >= kMaxIterations) {
       out.message = "Newton shooting did not reach the tolerance in " +
-                    std::to_string(kMaxIterations) + " iterations (residual " +
-                    std::to_string(norm) + ")";
+                    std::to_string(kMaxIterations) + " iterations (residual " + FormatDouble(norm) +
+                    ")";
       return out;
     }
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(jac);

@@ -1,5 +1,5 @@
 #pragma once
-// Number and point formatting for error messages (internal to core).
+// Number and point formatting for messages (internal to core).
 
 #include <cstdio>
 #include <string>
@@ -8,10 +8,10 @@
 
 namespace geodesic::internal {
 
-/// Shortest round-trip-ish representation for messages: 6 significant digits.
-inline std::string FormatDouble(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", x);
+/// `x` with `digits` significant digits ("%.6g" by default): "0.523599", "1e-10".
+inline std::string FormatDouble(double x, int digits = 6) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.*g", digits, x);
   return buf;
 }
 

@@ -8,7 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "format_internal.h"
+#include "common/format.h"
 
 namespace geodesic {
 

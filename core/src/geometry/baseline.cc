@@ -53,25 +53,20 @@ Quadrature Integrate(const Metric& metric, const VectorRef& q0, const VectorXd& 
 }  // namespace
 
 StatusOr<BaselineResult> JointInterpolationBaseline(const Metric& metric, const VectorRef& q0,
-                                                    const VectorRef& q1, const Robot* robot,
-                                                    int samples, int segments) {
+                                                    const VectorRef& q1, int samples,
+                                                    int segments) {
   GEODESIC_RETURN_IF_ERROR(ValidateConfiguration(metric, q0, "q0"));
   GEODESIC_RETURN_IF_ERROR(ValidateConfiguration(metric, q1, "q1"));
   if (samples < 2) {
     return InvalidArgumentError("samples", "must be >= 2, got " + std::to_string(samples));
   }
   if (samples > Sampling::kMaxSamples) {
-    return ResourceExhaustedError("samples", "at most " + std::to_string(Sampling::kMaxSamples) +
-                                                 ", got " + std::to_string(samples));
+    return InvalidArgumentError("samples", "at most " + std::to_string(Sampling::kMaxSamples) +
+                                               ", got " + std::to_string(samples));
   }
   if (segments < 1 || segments > kMaxSegments) {
     return InvalidArgumentError("segments", "must be in [1, " + std::to_string(kMaxSegments) +
                                                 "], got " + std::to_string(segments));
-  }
-  if (robot != nullptr && robot->dof() != metric.dim()) {
-    return InvalidArgumentError("robot", "has " + std::to_string(robot->dof()) +
-                                             " joints but the metric has dimension " +
-                                             std::to_string(metric.dim()));
   }
 
   const VectorXd dq = q1 - q0;
@@ -103,7 +98,7 @@ StatusOr<BaselineResult> JointInterpolationBaseline(const Metric& metric, const 
     const double s = static_cast<double>(i) / (samples - 1);
     result.path.push_back(i + 1 == samples ? VectorXd(q1) : VectorXd(q0 + s * dq));
   }
-  if (robot != nullptr) {
+  if (const Robot* robot = metric.robot()) {
     result.ee_path.reserve(samples);
     for (const VectorXd& qi : result.path) result.ee_path.push_back(robot->EndEffectorPosition(qi));
   }

@@ -1,20 +1,20 @@
 // Newton back end of the two-point solver; see two_point_newton_internal.h.
 
-#include <chrono>
+#include "two_point/newton.h"
+
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
 #include <Eigen/Cholesky>
 
-#include "two_point_energy_internal.h"
-#include "two_point_newton_internal.h"
+#include "common/check.h"
+#include "common/clock.h"
+#include "common/format.h"
+#include "two_point/energy.h"
 
 namespace geodesic::internal {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 constexpr double kArmijo = 1e-4;
 constexpr int kMaxBacktracks = 40;
@@ -33,10 +33,45 @@ constexpr double kFloorEnergyUlps = 1e3;
 constexpr double kFloorAcceptFactor = 100.0;
 constexpr double kFloorAcceptAbsolute = 1e-8;
 
-std::string FormatShort(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3g", v);
-  return buffer;
+std::string FormatShort(double v) { return FormatDouble(v, 3); }
+
+enum class NewtonStatus {
+  kConverged,
+  kIterationLimit,
+  kStopped,  ///< the stop signal fired
+  kBlocked,  ///< a step would leave the joint box: continue with Ipopt
+  kFailed,   ///< no descent possible (non-finite values, line search failure)
+};
+
+const char* NewtonStatusName(NewtonStatus status) {
+  switch (status) {
+    case NewtonStatus::kConverged:
+      return "Newton_Converged";
+    case NewtonStatus::kIterationLimit:
+      return "Newton_Maximum_Iterations_Exceeded";
+    case NewtonStatus::kStopped:
+      return "Newton_User_Requested_Stop";
+    case NewtonStatus::kBlocked:
+      return "Newton_Blocked_By_Bound";
+    case NewtonStatus::kFailed:
+      return "Newton_Failed";
+  }
+  return "Newton_Unknown";
+}
+
+TwoPointOutcome OutcomeOf(NewtonStatus status, StopReason stop) {
+  switch (status) {
+    case NewtonStatus::kConverged:
+      return TwoPointOutcome::kConverged;
+    case NewtonStatus::kIterationLimit:
+      return TwoPointOutcome::kIterationLimit;
+    case NewtonStatus::kStopped:
+      return OutcomeFromStop(stop);
+    case NewtonStatus::kBlocked:
+    case NewtonStatus::kFailed:
+      break;
+  }
+  return TwoPointOutcome::kNumericalFailure;
 }
 
 // Block LDLᵀ (block Thomas) solver for the symmetric block-tridiagonal Hessian over the interior
@@ -122,25 +157,11 @@ bool InsideBox(const Eigen::VectorXd& x, const EnergyProblem& p, int n) {
 
 }  // namespace
 
-const char* NewtonStatusName(NewtonStatus status) {
-  switch (status) {
-    case NewtonStatus::kConverged:
-      return "Newton_Converged";
-    case NewtonStatus::kIterationLimit:
-      return "Newton_Maximum_Iterations_Exceeded";
-    case NewtonStatus::kStopped:
-      return "Newton_User_Requested_Stop";
-    case NewtonStatus::kBlocked:
-      return "Newton_Blocked_By_Bound";
-    case NewtonStatus::kFailed:
-      return "Newton_Failed";
-  }
-  return "Newton_Unknown";
-}
-
-NewtonRun SolveEnergyWithNewton(const EnergyProblem& p, const NewtonSettings& settings) {
+BackendRun SolveEnergyWithNewton(const EnergyProblem& p, const BackendSettings& settings) {
+  GEODESIC_DCHECK(settings.monitor != nullptr, "every back-end run reports to a monitor");
   const auto t0 = Clock::now();
-  NewtonRun run;
+  BackendRun run;
+  IterationMonitor& monitor = *settings.monitor;
   const int n = p.metric->dim();
   const int segments = p.segments;
   const int m = segments - 1;
@@ -162,12 +183,17 @@ NewtonRun SolveEnergyWithNewton(const EnergyProblem& p, const NewtonSettings& se
   energy.Prefetch(2);
   double e = energy.Energy();
 
+  StopReason stop = StopReason::kNone;
   auto finish = [&](NewtonStatus status, std::string message) {
-    run.status = status;
-    run.message = std::move(message);
+    run.outcome = OutcomeOf(status, stop);
+    run.status = NewtonStatusName(status);
+    run.message = status == NewtonStatus::kConverged
+                      ? std::move(message)  // a note, e.g. a round-off floor
+                      : "Newton stopped without converging: " + message;
+    run.hand_over = status == NewtonStatus::kBlocked || status == NewtonStatus::kFailed;
     run.nodes.resize(static_cast<size_t>(segments + 1));
     for (int k = 0; k <= segments; ++k) run.nodes[static_cast<size_t>(k)] = x.segment(k * n, n);
-    run.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    run.seconds = SecondsSince(t0);
     return run;
   };
 
@@ -180,15 +206,8 @@ NewtonRun SolveEnergyWithNewton(const EnergyProblem& p, const NewtonSettings& se
     }
     const double gnorm = grad.lpNorm<Eigen::Infinity>();
     run.iterations = iter;
-    // A continued run's first point is the last one already reported.
-    const bool reported = iter == 0 && settings.continued;
-    if (settings.progress != nullptr && *settings.progress && !reported) {
-      (*settings.progress)(SolverProgress{settings.first_iteration + iter, e, 0.0, gnorm});
-    }
-    if (settings.stop != nullptr) {
-      run.stop_reason = settings.stop->Check();
-      if (run.stop_reason != StopReason::kNone) return finish(NewtonStatus::kStopped, "stopped");
-    }
+    stop = monitor.Iteration(iter, e, 0.0, gnorm);
+    if (stop != StopReason::kNone) return finish(NewtonStatus::kStopped, "stopped");
     if (!std::isfinite(e) || !std::isfinite(gnorm)) {
       return finish(NewtonStatus::kFailed, "non-finite energy or gradient");
     }
