@@ -35,7 +35,7 @@ inline StatusOr<ShootingResult> Shoot(const Metric& metric, const VectorRef& q0,
 
 struct SolveArgs {
   int nodes = 64;
-  std::optional<JointLimits> limits;
+  JointLimits limits;  ///< none when empty (plain, not optional: GCC 12 misreads optional copies)
   std::vector<ViaPoint> vias;
   std::vector<VectorXd> initial_guess;
   double tolerance = 1e-10;
@@ -54,7 +54,7 @@ struct SolveArgs {
     p.q0 = q0;
     p.q1 = q1;
     p.nodes = nodes;
-    p.limits = limits;
+    if (limits.lower.size() > 0) p.limits = limits;
     p.vias = vias;
     p.initial_guess = initial_guess;
     p.sampling = sampling;

@@ -87,6 +87,33 @@ TEST(ShootRpc, StepSamplingEndsAtFinalTime) {
   EXPECT_DOUBLE_EQ(samples.back().t(), 0.95);
 }
 
+// The paper's Fig. 3b for a shot: the joint-interpolation baseline to where the geodesic went,
+// with its end-effector path, only when asked for.
+TEST(ShootRpc, BaselineOnRequest) {
+  TestServer ts;
+  v1::ShootRequest request = PaperShoot('a');
+  const auto plain = CallShoot(ts.stub.get(), request);
+  ASSERT_TRUE(plain.status.ok()) << plain.status.error_message();
+  EXPECT_FALSE(plain.messages.back().summary().has_baseline());
+  request.set_include_baseline(true);
+  const auto result = CallShoot(ts.stub.get(), request);
+  ASSERT_TRUE(result.status.ok()) << result.status.error_message();
+  const v1::Baseline& baseline = result.messages.back().summary().baseline();
+  const auto samples = CollectSamples(result.messages);
+  ASSERT_EQ(baseline.path_size(), 101);
+  ASSERT_EQ(baseline.ee_path_size(), 101);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_DOUBLE_EQ(baseline.path(0).q(j), request.q0(j));
+    EXPECT_DOUBLE_EQ(baseline.path(100).q(j), samples.back().q(j));
+  }
+  const Eigen::Vector3d mid = PaperPlanar2R()->EndEffectorPosition(Vec(baseline.path(50).q()));
+  EXPECT_NEAR(baseline.ee_path(50).x(), mid.x(), 1e-15);
+  EXPECT_NEAR(baseline.ee_path(50).y(), mid.y(), 1e-15);
+  // Under the arc-length metric the geodesic (a straight end-effector line) is the shorter one.
+  const double geodesic_length = std::sqrt(samples.back().speed_sq()) * samples.back().t();
+  EXPECT_GT(baseline.length(), geodesic_length);
+}
+
 // A two-point request streams progress (when asked), samples and a summary that agrees with
 // core's SolveTwoPoint; the samples run from q0 to the reached target over the duration.
 // The method option picks the back end; both reach the same geodesic, and the summary says which
