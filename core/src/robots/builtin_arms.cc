@@ -1,0 +1,93 @@
+// The built-in real arms: URDF texts embedded at build time (core/robots/, see SOURCES.md there),
+// each parsed once on first use.
+
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "geodesic/spatial_arm.h"
+#include "robots/embedded_files_internal.h"
+
+namespace geodesic {
+
+namespace {
+
+struct BuiltinSpec {
+  const char* name;
+  const char* end_effector;
+};
+
+// iiwa14: the URDF's <transmission> blocks carry drake:rotor_inertia and drake:gear_ratio. Drake
+// adds the reflected rotor inertia rotor_inertia·gear_ratio² to M's diagonal (3.382 kg·m² for
+// joints 1–4, 1.321 for joint 5, 1.162 for joints 6–7: as large as the link terms). It is left
+// out here (M is the links' alone, like MuJoCo and KDL); the lead adds armature as an optional
+// request field.
+constexpr BuiltinSpec kBuiltins[] = {
+    {"ur5e", "tool0"},
+    {"ur5", "tool0"},
+    {"panda", "panda_hand_tcp"},
+    {"iiwa14", "iiwa_link_ee"},
+};
+constexpr int kBuiltinCount = static_cast<int>(sizeof(kBuiltins) / sizeof(kBuiltins[0]));
+
+struct Slot {
+  std::once_flag once;
+  StatusOr<std::shared_ptr<const SpatialArm>> arm = InternalError("not parsed");
+};
+
+Slot* Slots() {
+  static Slot slots[kBuiltinCount];
+  return slots;
+}
+
+std::string_view EmbeddedText(std::string_view name) {
+  for (int i = 0; i < internal::kEmbeddedFileCount; ++i) {
+    if (name == internal::kEmbeddedFiles[i].name) return internal::kEmbeddedFiles[i].text();
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<std::string> BuiltinSpatialArmNames() {
+  std::vector<std::string> names;
+  for (const BuiltinSpec& b : kBuiltins) names.emplace_back(b.name);
+  return names;
+}
+
+std::string_view BuiltinSpatialArmUrdf(const std::string& name) {
+  for (const BuiltinSpec& b : kBuiltins) {
+    if (name == b.name) return EmbeddedText(b.name);
+  }
+  return {};
+}
+
+StatusOr<std::shared_ptr<const SpatialArm>> BuiltinSpatialArm(const std::string& name) {
+  for (int i = 0; i < kBuiltinCount; ++i) {
+    if (name != kBuiltins[i].name) continue;
+    Slot& slot = Slots()[i];
+    std::call_once(slot.once, [&] {
+      const std::string_view text = EmbeddedText(kBuiltins[i].name);
+      if (text.empty()) {
+        slot.arm = InternalError("built-in URDF '" + name + "' is not embedded");
+        return;
+      }
+      UrdfOptions options;
+      options.end_effector_link = kBuiltins[i].end_effector;
+      options.name = kBuiltins[i].name;
+      StatusOr<std::shared_ptr<const SpatialArm>> arm =
+          SpatialArm::FromUrdf(std::string(text), options);
+      // The embedded texts are tested; a failure here is a bug in core, not bad input.
+      slot.arm = arm.ok() ? std::move(arm)
+                          : StatusOr<std::shared_ptr<const SpatialArm>>(InternalError(
+                                "built-in arm '" + name + "': " + arm.status().ToString()));
+    });
+    return slot.arm;
+  }
+  std::string known;
+  for (const BuiltinSpec& b : kBuiltins) known += (known.empty() ? "" : ", ") + std::string(b.name);
+  return InvalidArgumentError("name", "unknown built-in arm '" + name + "'; known: " + known);
+}
+
+}  // namespace geodesic

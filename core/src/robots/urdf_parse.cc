@@ -1,0 +1,517 @@
+// SpatialArm::FromUrdf: cheap caps on the raw text, urdfdom behind a console capture and a
+// try/catch, validation of every number, then the chain model (fixed bodies merged exactly).
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <console_bridge/console.h>
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include "format_internal.h"
+#include "geodesic/spatial_arm.h"
+#include "robots/urdf_text_internal.h"
+
+namespace geodesic {
+
+namespace internal {
+
+long CountLinkTags(const std::string& s) {
+  long count = 0;
+  for (size_t pos = s.find("<link"); pos != std::string::npos; pos = s.find("<link", pos + 5)) {
+    const size_t next = pos + 5;
+    if (next >= s.size()) break;
+    const char c = s[next];
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '>' || c == '/') ++count;
+  }
+  return count;
+}
+
+int MaxXmlDepth(const std::string& s) {
+  int depth = 0, max_depth = 0;
+  const size_t n = s.size();
+  size_t i = 0;
+  auto skip_past = [&](const char* end) {
+    const size_t e = s.find(end, i);
+    i = e == std::string::npos ? n : e + std::char_traits<char>::length(end);
+  };
+  while (i < n) {
+    if (s[i] != '<') {
+      ++i;
+      continue;
+    }
+    if (s.compare(i, 4, "<!--") == 0) {
+      skip_past("-->");
+    } else if (s.compare(i, 9, "<![CDATA[") == 0) {
+      skip_past("]]>");
+    } else if (s.compare(i, 2, "<?") == 0) {
+      skip_past("?>");
+    } else if (s.compare(i, 2, "<!") == 0) {
+      skip_past(">");
+    } else if (s.compare(i, 2, "</") == 0) {
+      --depth;
+      skip_past(">");
+    } else {
+      // An opening tag: find its '>' outside quoted attribute values.
+      char quote = 0;
+      size_t j = i + 1;
+      for (; j < n; ++j) {
+        const char c = s[j];
+        if (quote != 0) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          break;
+        }
+      }
+      if (j >= n) break;
+      if (s[j - 1] != '/') max_depth = std::max(max_depth, ++depth);
+      i = j + 1;
+    }
+  }
+  return max_depth;
+}
+
+}  // namespace internal
+
+namespace {
+
+using internal::CountLinkTags;
+using internal::MaxXmlDepth;
+
+using internal::FormatDouble;
+
+constexpr const char* kField = "urdf_xml";
+// Deeper XML than this is refused before TinyXML (which recurses once per level) sees it. A URDF
+// needs about 5 levels; Gazebo/transmission extensions a few more.
+constexpr int kMaxXmlDepth = 100;
+
+Status UrdfError(const std::string& message) { return InvalidArgumentError(kField, message); }
+
+// ---------------------------------------------------------------------------------------------
+// urdfdom's console output. urdfdom reports through console_bridge, which prints to the
+// terminal. A process-wide handler, installed once, sends messages from a thread that is inside
+// FromUrdf to that thread's buffer (quoted in the error) and forwards everything else to the
+// handler that was there before, so other users of console_bridge are unaffected.
+
+thread_local std::string* t_capture = nullptr;
+
+class CaptureHandler final : public console_bridge::OutputHandler {
+ public:
+  explicit CaptureHandler(console_bridge::OutputHandler* previous) : previous_(previous) {}
+  void log(const std::string& text, console_bridge::LogLevel level, const char* filename,
+           int line) override {
+    if (t_capture != nullptr) {
+      if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+        if (!t_capture->empty()) *t_capture += "; ";
+        // Keep messages short: at most 8 KiB in total.
+        if (t_capture->size() < 8192) *t_capture += text;
+      }
+      return;
+    }
+    if (previous_ != nullptr) previous_->log(text, level, filename, line);
+  }
+
+ private:
+  console_bridge::OutputHandler* previous_;
+};
+
+class ScopedCapture {
+ public:
+  explicit ScopedCapture(std::string* buffer) {
+    static std::once_flag once;
+    std::call_once(once, [] {
+      // Leaked on purpose: console_bridge keeps the pointer for the life of the process.
+      static CaptureHandler* handler = new CaptureHandler(console_bridge::getOutputHandler());
+      console_bridge::useOutputHandler(handler);
+    });
+    saved_ = t_capture;
+    t_capture = buffer;
+  }
+  ~ScopedCapture() { t_capture = saved_; }
+  ScopedCapture(const ScopedCapture&) = delete;
+  ScopedCapture& operator=(const ScopedCapture&) = delete;
+
+ private:
+  std::string* saved_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Validation of urdfdom's numbers.
+
+struct Pose {
+  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+};
+
+Pose Compose(const Pose& a, const Pose& b) {
+  Pose out;
+  out.rot = a.rot * b.rot;
+  out.pos = a.pos + a.rot * b.pos;
+  return out;
+}
+
+bool Finite(const urdf::Vector3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+bool Finite(const urdf::Pose& p) {
+  return Finite(p.position) && std::isfinite(p.rotation.x) && std::isfinite(p.rotation.y) &&
+         std::isfinite(p.rotation.z) && std::isfinite(p.rotation.w);
+}
+
+Pose ToPose(const urdf::Pose& p) {
+  Pose out;
+  const Eigen::Quaterniond quat(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  out.rot = quat.normalized().toRotationMatrix();
+  out.pos = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return out;
+}
+
+bool IsMovable(int type) {
+  return type == urdf::Joint::REVOLUTE || type == urdf::Joint::CONTINUOUS ||
+         type == urdf::Joint::PRISMATIC || type == urdf::Joint::PLANAR ||
+         type == urdf::Joint::FLOATING;
+}
+
+const char* TypeName(int type) {
+  switch (type) {
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
+  }
+}
+
+Eigen::Matrix3d InertiaTensor(const urdf::Inertial& in) {
+  Eigen::Matrix3d i;
+  i << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  return i;
+}
+
+Status ValidateJoint(const urdf::Joint& j) {
+  const std::string who = "joint '" + j.name + "'";
+  if (!Finite(j.parent_to_joint_origin_transform)) {
+    return UrdfError(who + ": <origin> has a non-finite value");
+  }
+  if (j.type == urdf::Joint::UNKNOWN) return UrdfError(who + ": unknown joint type");
+  const bool has_axis = j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS ||
+                        j.type == urdf::Joint::PRISMATIC || j.type == urdf::Joint::PLANAR;
+  if (has_axis) {
+    if (!Finite(j.axis)) return UrdfError(who + ": <axis> has a non-finite value");
+    const double norm = std::sqrt(j.axis.x * j.axis.x + j.axis.y * j.axis.y + j.axis.z * j.axis.z);
+    if (!(norm > 1e-12)) return UrdfError(who + ": <axis> has zero length");
+  }
+  if (j.limits) {
+    const urdf::JointLimits& l = *j.limits;
+    if (!std::isfinite(l.lower) || !std::isfinite(l.upper) || !std::isfinite(l.velocity) ||
+        !std::isfinite(l.effort)) {
+      return UrdfError(who + ": <limit> has a non-finite value");
+    }
+    if ((j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::PRISMATIC) &&
+        l.lower > l.upper) {
+      return UrdfError(who + ": <limit> lower " + FormatDouble(l.lower) + " exceeds upper " +
+                       FormatDouble(l.upper));
+    }
+  }
+  if (j.mimic) {
+    if (!std::isfinite(j.mimic->multiplier) || !std::isfinite(j.mimic->offset)) {
+      return UrdfError(who + ": <mimic> has a non-finite value");
+    }
+  }
+  return OkStatus();
+}
+
+Status ValidateInertial(const urdf::Link& link) {
+  if (!link.inertial) return OkStatus();
+  const urdf::Inertial& in = *link.inertial;
+  const std::string who = "link '" + link.name + "'";
+  if (!Finite(in.origin)) return UrdfError(who + ": <inertial><origin> has a non-finite value");
+  if (std::isnan(in.mass)) return UrdfError(who + ": mass is NaN");
+  if (!std::isfinite(in.mass)) return UrdfError(who + ": mass is infinite");
+  if (in.mass < 0.0) return UrdfError(who + ": mass " + FormatDouble(in.mass) + " is negative");
+  const Eigen::Matrix3d i = InertiaTensor(in);
+  if (!i.allFinite()) return UrdfError(who + ": <inertia> has a non-finite value");
+  if (in.mass == 0.0) {
+    if (i.cwiseAbs().maxCoeff() != 0.0) {
+      return UrdfError(who + ": mass is 0 but the inertia tensor is not (a massless frame needs " +
+                       "a zero tensor)");
+    }
+    return OkStatus();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(i, Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
+  const double tol = 1e-9 * std::max(ev.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
+  if (ev[0] < -tol) {
+    return UrdfError(who + ": inertia tensor is not positive semidefinite (principal moments " +
+                     FormatDouble(ev[0]) + ", " + FormatDouble(ev[1]) + ", " +
+                     FormatDouble(ev[2]) + ")");
+  }
+  if (ev[0] + ev[1] < ev[2] - tol) {
+    return UrdfError(who + ": principal moments " + FormatDouble(ev[0]) + ", " +
+                     FormatDouble(ev[1]) + ", " + FormatDouble(ev[2]) +
+                     " violate the triangle inequality (the two smaller must add up to at least "
+                     "the largest)");
+  }
+  return OkStatus();
+}
+
+struct Contribution {
+  double mass;
+  Eigen::Vector3d com;      // in the body frame
+  Eigen::Matrix3d inertia;  // about com, body axes
+};
+
+}  // namespace
+
+// Builds the model; friend of SpatialArm.
+class SpatialArmBuilder {
+ public:
+  static StatusOr<std::shared_ptr<const SpatialArm>> Build(const urdf::ModelInterface& model,
+                                                           const UrdfOptions& options);
+};
+
+StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
+    const urdf::ModelInterface& model, const UrdfOptions& options) {
+  for (const auto& [name, joint] : model.joints_) {
+    if (joint) GEODESIC_RETURN_IF_ERROR(ValidateJoint(*joint));
+  }
+  for (const auto& [name, link] : model.links_) {
+    if (link) GEODESIC_RETURN_IF_ERROR(ValidateInertial(*link));
+  }
+  const urdf::LinkConstSharedPtr root = model.getRoot();
+  if (!root) return UrdfError("URDF has no root link");
+
+  const std::string base_name = options.base_link.empty() ? root->name : options.base_link;
+  const urdf::LinkConstSharedPtr base = model.getLink(base_name);
+  if (!base) {
+    return InvalidArgumentError("base_link", "unknown link '" + base_name + "' in robot '" +
+                                                 model.getName() + "'");
+  }
+  const urdf::LinkConstSharedPtr ee = model.getLink(options.end_effector_link);
+  if (!ee) {
+    return InvalidArgumentError("end_effector_link", "unknown link '" +
+                                                         options.end_effector_link +
+                                                         "' in robot '" + model.getName() + "'");
+  }
+
+  // The path from the end effector up to base_link (urdfdom guarantees a tree; the step bound
+  // guards anyway).
+  std::vector<urdf::JointConstSharedPtr> path;
+  urdf::LinkConstSharedPtr link = ee;
+  const size_t max_steps = model.links_.size() + 1;
+  while (link && link->name != base_name && path.size() <= max_steps) {
+    if (!link->parent_joint) {
+      link = nullptr;
+      break;
+    }
+    path.push_back(link->parent_joint);
+    link = model.getLink(link->parent_joint->parent_link_name);
+  }
+  if (!link || link->name != base_name) {
+    return InvalidArgumentError("end_effector_link",
+                                "no path from base_link '" + base_name + "' down to '" +
+                                    options.end_effector_link + "': it is not below it");
+  }
+  std::reverse(path.begin(), path.end());
+
+  auto arm = std::shared_ptr<SpatialArm>(new SpatialArm());
+  arm->name_ = options.name.empty() ? model.getName() : options.name;
+  arm->base_link_ = base_name;
+  arm->end_effector_link_ = options.end_effector_link;
+  std::unordered_map<std::string, int> chain_index;
+  for (const urdf::JointConstSharedPtr& j : path) {
+    const std::string who = "joint '" + j->name + "' on the chain from '" + base_name + "' to '" +
+                            options.end_effector_link + "'";
+    if (j->type == urdf::Joint::FLOATING || j->type == urdf::Joint::PLANAR) {
+      return UrdfError(who + " is " + TypeName(j->type) +
+                       "; only revolute, continuous, prismatic and fixed joints are supported");
+    }
+    if (j->type == urdf::Joint::FIXED) continue;
+    if (j->mimic) {
+      return UrdfError(who + " mimics joint '" + j->mimic->joint_name +
+                       "'; mimic joints are not supported on the chain");
+    }
+    JointInfo info;
+    info.name = j->name;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    if (j->type == urdf::Joint::CONTINUOUS) {
+      info.type = JointType::kContinuous;
+      info.lower = -inf;
+      info.upper = inf;
+    } else {
+      info.type = j->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
+      if (!j->limits) return UrdfError("joint '" + j->name + "' has no <limit>");
+      info.lower = j->limits->lower;
+      info.upper = j->limits->upper;
+    }
+    if (j->limits) {
+      info.max_velocity = j->limits->velocity > 0.0 ? j->limits->velocity : inf;
+      info.max_effort = j->limits->effort > 0.0 ? j->limits->effort : inf;
+    }
+    chain_index[j->name] = static_cast<int>(arm->joints_.size());
+    arm->joints_.push_back(std::move(info));
+  }
+  const int n = static_cast<int>(arm->joints_.size());
+  if (n == 0) {
+    return InvalidArgumentError("end_effector_link", "no movable joint between base_link '" +
+                                                         base_name + "' and '" +
+                                                         options.end_effector_link + "'");
+  }
+
+  // Every movable joint off the chain is locked at 0, listed in depth-first order from the root;
+  // one that mimics a chain joint would move with q, which a locked joint cannot.
+  {
+    std::vector<urdf::LinkConstSharedPtr> stack{root};
+    while (!stack.empty()) {
+      const urdf::LinkConstSharedPtr l = stack.back();
+      stack.pop_back();
+      for (auto it = l->child_joints.rbegin(); it != l->child_joints.rend(); ++it) {
+        const urdf::JointSharedPtr& j = *it;
+        if (!chain_index.count(j->name) && IsMovable(j->type)) {
+          if (j->mimic && chain_index.count(j->mimic->joint_name)) {
+            return UrdfError("joint '" + j->name + "' (off the chain) mimics chain joint '" +
+                             j->mimic->joint_name + "'; that is not supported");
+          }
+          arm->locked_joints_.push_back(j->name);
+        }
+      }
+      for (auto it = l->child_links.rbegin(); it != l->child_links.rend(); ++it) {
+        stack.push_back(*it);
+      }
+    }
+  }
+
+  // Walk base_link's subtree, giving each link its body (−1: fixed to the base) and its pose in
+  // that body's frame. Bodies' frames are the child links of the chain joints.
+  arm->bodies_.resize(n);
+  std::vector<std::vector<Contribution>> parts(n);
+  bool ee_seen = false;
+  struct Item {
+    urdf::LinkConstSharedPtr link;
+    int body;
+    Pose in_body;
+  };
+  std::vector<Item> stack{{base, -1, Pose{}}};
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    const urdf::Link& l = *item.link;
+    if (item.body >= 0 && l.inertial && l.inertial->mass > 0.0) {
+      const Pose inertial = Compose(item.in_body, ToPose(l.inertial->origin));
+      const Eigen::Matrix3d local = InertiaTensor(*l.inertial);
+      parts[item.body].push_back(
+          {l.inertial->mass, inertial.pos, inertial.rot * local * inertial.rot.transpose()});
+    }
+    if (l.name == options.end_effector_link) {
+      if (item.body != n - 1) return InternalError("end effector is not on the last chain body");
+      arm->ee_in_last_ = item.in_body.pos;
+      ee_seen = true;
+    }
+    for (const urdf::JointSharedPtr& j : l.child_joints) {
+      const urdf::LinkConstSharedPtr child = model.getLink(j->child_link_name);
+      if (!child) continue;
+      const Pose origin = Compose(item.in_body, ToPose(j->parent_to_joint_origin_transform));
+      const auto it = chain_index.find(j->name);
+      if (it == chain_index.end()) {
+        stack.push_back({child, item.body, origin});  // fixed, or locked at q = 0
+        continue;
+      }
+      const int i = it->second;
+      if (item.body != i - 1) return InternalError("chain joints out of order");
+      SpatialArm::Body& b = arm->bodies_[i];
+      b.rot_fixed = origin.rot;
+      b.pos_fixed = origin.pos;
+      b.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z).normalized();
+      b.prismatic = j->type == urdf::Joint::PRISMATIC;
+      stack.push_back({child, i, Pose{}});
+    }
+  }
+  if (!ee_seen) return InternalError("end effector not reached");
+
+  // Merge each body's parts about their common centre of mass (exact: parallel-axis theorem).
+  for (int i = 0; i < n; ++i) {
+    SpatialArm::Body& b = arm->bodies_[i];
+    b.mass = 0.0;
+    b.com.setZero();
+    b.inertia.setZero();
+    for (const Contribution& c : parts[i]) {
+      b.mass += c.mass;
+      b.com += c.mass * c.com;
+    }
+    if (b.mass == 0.0) continue;
+    b.com /= b.mass;
+    for (const Contribution& c : parts[i]) {
+      const Eigen::Vector3d d = c.com - b.com;
+      b.inertia += c.inertia;
+      b.inertia.noalias() -= c.mass * d * d.transpose();
+      b.inertia.diagonal().array() += c.mass * d.squaredNorm();
+    }
+  }
+  return std::shared_ptr<const SpatialArm>(std::move(arm));
+}
+
+StatusOr<std::shared_ptr<const SpatialArm>> SpatialArm::FromUrdf(const std::string& urdf_xml,
+                                                                 const UrdfOptions& options) {
+  if (options.end_effector_link.empty()) {
+    return InvalidArgumentError("end_effector_link", "is required (the end-effector link name)");
+  }
+  if (urdf_xml.size() > options.max_bytes) {
+    return UrdfError("URDF text is " + std::to_string(urdf_xml.size()) +
+                     " bytes; the cap is " + std::to_string(options.max_bytes) + " bytes");
+  }
+  const long links = CountLinkTags(urdf_xml);
+  if (links > options.max_links) {
+    return UrdfError("URDF has " + std::to_string(links) + " <link> elements; the cap is " +
+                     std::to_string(options.max_links));
+  }
+  const int depth = MaxXmlDepth(urdf_xml);
+  if (depth > kMaxXmlDepth) {
+    return UrdfError("XML elements are nested " + std::to_string(depth) +
+                     " deep; at most " + std::to_string(kMaxXmlDepth) + " levels are accepted");
+  }
+
+  std::string messages;
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    ScopedCapture capture(&messages);
+    model = urdf::parseURDF(urdf_xml);
+  } catch (const std::exception& e) {
+    return UrdfError(std::string("urdfdom failed: ") + e.what() +
+                     (messages.empty() ? "" : " (" + messages + ")"));
+  } catch (...) {
+    return UrdfError("urdfdom failed with an unknown exception" +
+                     (messages.empty() ? std::string() : " (" + messages + ")"));
+  }
+  if (!model) {
+    return UrdfError("not a valid URDF: " +
+                     (messages.empty() ? std::string("urdfdom rejected it") : messages));
+  }
+  try {
+    return SpatialArmBuilder::Build(*model, options);
+  } catch (const std::exception& e) {
+    return UrdfError(std::string("could not build the arm: ") + e.what());
+  }
+}
+
+}  // namespace geodesic
