@@ -23,6 +23,7 @@
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "geodesic/metric.h"
 #include "geodesic/spatial_arm.h"

@@ -104,7 +104,13 @@ Status UrdfError(const std::string& message) { return InvalidArgumentError(kFiel
 // FromUrdf to that thread's buffer (quoted in the error) and forwards everything else to the
 // handler that was there before, so other users of console_bridge are unaffected.
 
-thread_local std::string* t_capture = nullptr;
+// What urdfdom said during one parse on this thread.
+struct Captured {
+  std::string messages;  // warnings and errors, "; "-separated, at most ~8 KiB
+  int errors = 0;        // messages at level ERROR
+};
+
+thread_local Captured* t_capture = nullptr;
 
 class CaptureHandler final : public console_bridge::OutputHandler {
  public:
@@ -113,9 +119,12 @@ class CaptureHandler final : public console_bridge::OutputHandler {
            int line) override {
     if (t_capture != nullptr) {
       if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
-        if (!t_capture->empty()) *t_capture += "; ";
-        // Keep messages short: at most 8 KiB in total.
-        if (t_capture->size() < 8192) *t_capture += text;
+        if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) ++t_capture->errors;
+        std::string& m = t_capture->messages;
+        if (m.size() < 8192) {
+          if (!m.empty()) m += "; ";
+          m += text;
+        }
       }
       return;
     }
@@ -128,7 +137,7 @@ class CaptureHandler final : public console_bridge::OutputHandler {
 
 class ScopedCapture {
  public:
-  explicit ScopedCapture(std::string* buffer) {
+  explicit ScopedCapture(Captured* buffer) {
     static std::once_flag once;
     std::call_once(once, [] {
       // Leaked on purpose: console_bridge keeps the pointer for the life of the process.
@@ -143,7 +152,7 @@ class ScopedCapture {
   ScopedCapture& operator=(const ScopedCapture&) = delete;
 
  private:
-  std::string* saved_;
+  Captured* saved_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -491,10 +500,11 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArm::FromUrdf(const std::stri
                      " deep; at most " + std::to_string(kMaxXmlDepth) + " levels are accepted");
   }
 
-  std::string messages;
+  Captured captured;
+  const std::string& messages = captured.messages;
   urdf::ModelInterfaceSharedPtr model;
   try {
-    ScopedCapture capture(&messages);
+    ScopedCapture capture(&captured);
     model = urdf::parseURDF(urdf_xml);
   } catch (const std::exception& e) {
     return UrdfError(std::string("urdfdom failed: ") + e.what() +
@@ -507,6 +517,9 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArm::FromUrdf(const std::stri
     return UrdfError("not a valid URDF: " +
                      (messages.empty() ? std::string("urdfdom rejected it") : messages));
   }
+  // urdfdom logs some errors and carries on: an unparsable <inertial> leaves the link with
+  // mass 0, for example. Any error it reports rejects the URDF.
+  if (captured.errors > 0) return UrdfError("not a valid URDF: " + messages);
   try {
     return SpatialArmBuilder::Build(*model, options);
   } catch (const std::exception& e) {
