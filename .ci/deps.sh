@@ -6,13 +6,15 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config ccache clang-format
-  # core
-  libeigen3-dev coinor-libipopt-dev
+  # core (liburdfdom-dev: URDF parsing)
+  libeigen3-dev coinor-libipopt-dev liburdfdom-dev
   # service
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc grpc-proto
   libspdlog-dev libfmt-dev libcli11-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # KDL: an independent kinematics/dynamics implementation for the SpatialArm tests and bench
+  liborocos-kdl-dev libkdl-parser-dev
   python3-grpcio python3-protobuf python3-scipy python3-numpy python3-yaml
 )
 if [[ "${GEODESIC_WITH_CONTAINER_TOOLS:-0}" == 1 ]]; then

@@ -13,10 +13,10 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include <Eigen/Cholesky>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
-#include <Eigen/Cholesky>
 
 #include "geodesic/metric.h"
 #include "geodesic/spatial_arm.h"
@@ -27,9 +27,7 @@ namespace {
 
 constexpr int kConfigs = 64;
 
-std::shared_ptr<const SpatialArm> Arm(const std::string& name) {
-  return *BuiltinSpatialArm(name);
-}
+std::shared_ptr<const SpatialArm> Arm(const std::string& name) { return *BuiltinSpatialArm(name); }
 
 std::vector<Eigen::VectorXd> Configs(const SpatialArm& arm) {
   std::mt19937_64 rng(2024);
@@ -86,8 +84,7 @@ void BM_WeightedMetric(benchmark::State& state, const std::string& name, int ord
   }
 }
 
-void BM_GeodesicAccelerationGeneric(benchmark::State& state, const std::string& name,
-                                    int weights) {
+void BM_GeodesicAccelerationGeneric(benchmark::State& state, const std::string& name, int weights) {
   const ArmMetric metric(Arm(name), Weights(weights));
   const std::vector<Eigen::VectorXd> qs = Configs(*Arm(name));
   const Eigen::VectorXd qd = Eigen::VectorXd::LinSpaced(metric.dim(), -1.0, 1.2);

@@ -16,14 +16,14 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "geodesic/metric.h"
 #include "geodesic/spatial_arm.h"
@@ -35,8 +35,8 @@ namespace geodesic::testing {
 /// subtrees at q = 0) are added to that chain segment with KDL's own RigidBodyInertia arithmetic
 /// (a KDL chain holds only the chain's segments). Fails the test (and returns an empty chain)
 /// when KDL cannot parse the URDF.
-inline KDL::Chain KdlChain(const std::string& urdf, const std::string& base,
-                           const std::string& tip, bool merge_off_chain = true) {
+inline KDL::Chain KdlChain(const std::string& urdf, const std::string& base, const std::string& tip,
+                           bool merge_off_chain = true) {
   KDL::Tree tree;
   KDL::Chain chain;
   if (!kdl_parser::treeFromString(urdf, tree)) {
@@ -49,7 +49,8 @@ inline KDL::Chain KdlChain(const std::string& urdf, const std::string& base,
   }
   if (!merge_off_chain) return chain;
   std::set<std::string> on_chain{base};
-  for (unsigned i = 0; i < chain.getNrOfSegments(); ++i) on_chain.insert(chain.getSegment(i).getName());
+  for (unsigned i = 0; i < chain.getNrOfSegments(); ++i)
+    on_chain.insert(chain.getSegment(i).getName());
   const KDL::SegmentMap& segments = tree.getSegments();
   // Inertia of a segment's whole subtree, in that segment's tip frame, with every joint at 0.
   std::function<KDL::RigidBodyInertia(const KDL::SegmentMap::const_iterator&)> subtree =
@@ -148,8 +149,7 @@ inline std::string RandomChainUrdf(std::mt19937_64& rng, int n, bool allow_prism
   x << std::setprecision(17);
   auto vec = [&](double scale) {
     std::ostringstream s;
-    s << std::setprecision(17) << scale * u(rng) << " " << scale * u(rng) << " "
-      << scale * u(rng);
+    s << std::setprecision(17) << scale * u(rng) << " " << scale * u(rng) << " " << scale * u(rng);
     return s.str();
   };
   auto inertial = [&]() {
@@ -163,10 +163,10 @@ inline std::string RandomChainUrdf(std::mt19937_64& rng, int n, bool allow_prism
         Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
     const Eigen::Matrix3d i = r * d.asDiagonal() * r.transpose();
     std::ostringstream s;
-    s << std::setprecision(17) << "<inertial><origin xyz=\"" << vec(0.2) << "\" rpy=\""
-      << vec(3.0) << "\"/><mass value=\"" << m << "\"/><inertia ixx=\"" << i(0, 0)
-      << "\" ixy=\"" << i(0, 1) << "\" ixz=\"" << i(0, 2) << "\" iyy=\"" << i(1, 1)
-      << "\" iyz=\"" << i(1, 2) << "\" izz=\"" << i(2, 2) << "\"/></inertial>";
+    s << std::setprecision(17) << "<inertial><origin xyz=\"" << vec(0.2) << "\" rpy=\"" << vec(3.0)
+      << "\"/><mass value=\"" << m << "\"/><inertia ixx=\"" << i(0, 0) << "\" ixy=\"" << i(0, 1)
+      << "\" ixz=\"" << i(0, 2) << "\" iyy=\"" << i(1, 1) << "\" iyz=\"" << i(1, 2) << "\" izz=\""
+      << i(2, 2) << "\"/></inertial>";
     return s.str();
   };
   auto origin = [&]() { return "<origin xyz=\"" + vec(0.3) + "\" rpy=\"" + vec(3.0) + "\"/>"; };
@@ -187,7 +187,8 @@ inline std::string RandomChainUrdf(std::mt19937_64& rng, int n, bool allow_prism
       parent = f;
     }
     const double t = u(rng);
-    const char* type = (allow_prismatic && t > 0.5) ? "prismatic" : (t < -0.5 ? "continuous" : "revolute");
+    const char* type =
+        (allow_prismatic && t > 0.5) ? "prismatic" : (t < -0.5 ? "continuous" : "revolute");
     const double norm = 0.5 + 0.75 * (1.0 + u(rng));
     Eigen::Vector3d axis(u(rng), u(rng), u(rng));
     axis *= norm / axis.norm();

@@ -12,10 +12,10 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <kdl/treefksolverpos_recursive.hpp>
 #include <urdf_parser/urdf_parser.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <kdl/treefksolverpos_recursive.hpp>
 
 #include "core/spatial_test_util.h"
 #include "core/test_util.h"
@@ -120,8 +120,8 @@ void ExpectMatchesKdl(const ArmCase& c, std::uint64_t seed, int trials) {
     EXPECT_EQ(g, e.g);
     EXPECT_EQ(r, Eigen::VectorXd::Zero(c.arm->dof()));
   }
-  std::cout << "[ worst    ] " << c.label << ": M rel " << worst_m << ", p " << worst_p
-            << " m, J " << worst_j << std::endl;
+  std::cout << "[ worst    ] " << c.label << ": M rel " << worst_m << ", p " << worst_p << " m, J "
+            << worst_j << std::endl;
 }
 
 class BuiltinArm : public ::testing::TestWithParam<std::string> {};
@@ -182,9 +182,9 @@ TEST(SpatialArm, PandaFingersCountInTheMassMatrix) {
   // Moving mass: links 1–7, the hand and both fingers (urdfdom's numbers, summed here).
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(c.urdf);
   double mass = 0;
-  for (const char* l : {"panda_link1", "panda_link2", "panda_link3", "panda_link4", "panda_link5",
-                        "panda_link6", "panda_link7", "panda_hand", "panda_leftfinger",
-                        "panda_rightfinger"}) {
+  for (const char* l :
+       {"panda_link1", "panda_link2", "panda_link3", "panda_link4", "panda_link5", "panda_link6",
+        "panda_link7", "panda_hand", "panda_leftfinger", "panda_rightfinger"}) {
     const urdf::LinkConstSharedPtr link = model->getLink(l);
     ASSERT_TRUE(link && link->inertial) << l;
     mass += link->inertial->mass;
@@ -208,16 +208,19 @@ TEST(SpatialArm, Ur5eToolAtZeroIsAtThePublishedPosition) {
 
 // ---------------------------------------------------------------------------------------------
 // Exact derivatives against finite differences. The fourth-order stencil at h = 1e-3 has
-// truncation error h⁴/30·|f⁽⁵⁾| and rounding error about 1.5·ε·|f|/h; for these arms (lengths
-// below 1.5 m, so derivatives of every order stay within a few times the entries' scale) both
-// are near 3e-13 of the scale. We assert 1e-9 of the scale of the tensor compared, which leaves
-// three orders of margin and still fails for any wrong term (they are O(1) of the scale).
+// truncation error h⁴/30·|f⁽⁵⁾| and rounding error about 1.5·ε·|f|/h ≈ 3e-13·|f|; for these arms
+// (links under 1.5 m, so derivatives of every order stay within a few times the entries' scale)
+// the two together are a few 1e-13 of the scale of the tensor compared (the worst seen is
+// 2.3e-12). We assert 1e-10 of that scale: a margin of 40 over the worst case, while any wrong or
+// missing term is O(1) of the scale and fails by orders of magnitude.
 
 constexpr double kFdTol = 1e-10;
 
 std::vector<ArmCase> DerivativeCases() {
   std::vector<ArmCase> cases;
   for (const std::string& name : BuiltinNames()) cases.push_back(Builtin(name));
+  cases.push_back(Random(903, 1));
+  cases.push_back(Random(904, 2));
   cases.push_back(Random(901, 4));
   cases.push_back(Random(902, 7));
   return cases;
@@ -241,7 +244,12 @@ TEST(SpatialArm, JacobianDerivativesMatchFiniteDifferences) {
         c.arm->EndEffectorJacobian(x, nullptr, &w);
         return Eigen::MatrixXd(w);
       };
-      double scale_v = 0, scale_w = 0, scale_v2 = 0, scale_w2 = 0;
+      // Scales floored by the Jacobians' own (the stencil's rounding error is relative to
+      // them): a 1-joint arm has ∂J_ω = 0 exactly.
+      Eigen::Matrix3Xd jv0, jw0;
+      c.arm->EndEffectorJacobian(q, &jv0, &jw0);
+      double scale_v = jv0.cwiseAbs().maxCoeff(), scale_w = jw0.cwiseAbs().maxCoeff();
+      double scale_v2 = scale_v, scale_w2 = scale_w;
       for (int k = 0; k < n; ++k) {
         scale_v = std::max(scale_v, djv[k].cwiseAbs().maxCoeff());
         scale_w = std::max(scale_w, djw[k].cwiseAbs().maxCoeff());
@@ -253,7 +261,7 @@ TEST(SpatialArm, JacobianDerivativesMatchFiniteDifferences) {
       for (int k = 0; k < n; ++k) {
         EXPECT_LT((djv[k] - Stencil5(jv, q, k)).cwiseAbs().maxCoeff(), kFdTol * scale_v)
             << c.label << " k = " << k;
-        EXPECT_LT((djw[k] - Stencil5(jw, q, k)).cwiseAbs().maxCoeff(), kFdTol * scale_w + 1e-15)
+        EXPECT_LT((djw[k] - Stencil5(jw, q, k)).cwiseAbs().maxCoeff(), kFdTol * scale_w)
             << c.label << " k = " << k;
         for (int l = 0; l < n; ++l) {
           const auto djv_l = [&](const Eigen::VectorXd& x) {
@@ -270,7 +278,7 @@ TEST(SpatialArm, JacobianDerivativesMatchFiniteDifferences) {
                     kFdTol * scale_v2)
               << c.label << " k = " << k << " l = " << l;
           EXPECT_LT((d2jw[k * n + l] - Stencil5(djw_l, q, k)).cwiseAbs().maxCoeff(),
-                    kFdTol * scale_w2 + 1e-15)
+                    kFdTol * scale_w2)
               << c.label << " k = " << k << " l = " << l;
         }
       }
@@ -290,11 +298,11 @@ void ExpectMetricDerivatives(const ArmCase& c, const MetricWeights& w, const Eig
     c.arm->WeightedMetric(x, w, 0, &f);
     return f.g;
   };
-  double scale1 = 0, scale2 = 0;
+  // Scales floored by g's own (the stencil's rounding error is relative to the function
+  // differenced): a 1-joint arm has constant M and ∂M = 0.
+  double scale1 = e.g.cwiseAbs().maxCoeff(), scale2 = scale1;
   for (int k = 0; k < n; ++k) scale1 = std::max(scale1, e.dg[k].cwiseAbs().maxCoeff());
   for (const Eigen::MatrixXd& m : e.d2g) scale2 = std::max(scale2, m.cwiseAbs().maxCoeff());
-  scale1 = std::max(scale1, 1e-300);
-  scale2 = std::max(scale2, 1e-300);
   for (int k = 0; k < n; ++k) {
     const double d1 = (e.dg[k] - Stencil5(g_at, q, k)).cwiseAbs().maxCoeff() / scale1;
     EXPECT_LT(d1, kFdTol) << c.label << " k = " << k << " q = " << q.transpose();
@@ -306,8 +314,7 @@ void ExpectMetricDerivatives(const ArmCase& c, const MetricWeights& w, const Eig
         c.arm->WeightedMetric(x, w, 1, &f);
         return f.dg[l];
       };
-      const double d2 =
-          (e.d2g[k * n + l] - Stencil5(dg_l, q, k)).cwiseAbs().maxCoeff() / scale2;
+      const double d2 = (e.d2g[k * n + l] - Stencil5(dg_l, q, k)).cwiseAbs().maxCoeff() / scale2;
       EXPECT_LT(d2, kFdTol) << c.label << " k = " << k << " l = " << l;
       *worst2 = std::max(*worst2, d2);
       EXPECT_EQ(e.d2g[k * n + l], e.d2g[l * n + k]);
@@ -419,7 +426,8 @@ TEST(SpatialArm, GeodesicForceMatchesGenericGeodesicAcceleration) {
           r_def[m] += 0.5 * qd.dot(e.dg[m] * qd);
         }
         EXPECT_LT((g - e.g).cwiseAbs().maxCoeff(), 1e-14 * e.g.cwiseAbs().maxCoeff());
-        EXPECT_LT((r - r_def).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, r_def.cwiseAbs().maxCoeff()))
+        EXPECT_LT((r - r_def).cwiseAbs().maxCoeff(),
+                  1e-12 * std::max(1.0, r_def.cwiseAbs().maxCoeff()))
             << c.label << " w = (" << w.arc_length << ", " << w.rotation << ", " << w.kinetic
             << ")";
         if (w.kinetic == 0.0 && n > (w.arc_length != 0 ? 3 : 0) + (w.rotation != 0 ? 3 : 0)) {
@@ -428,7 +436,8 @@ TEST(SpatialArm, GeodesicForceMatchesGenericGeodesicAcceleration) {
         Eigen::VectorXd acc;
         ASSERT_TRUE(GeodesicAcceleration(metric, q, qd, &ws, &acc));
         const Eigen::VectorXd fast = g.llt().solve(r);
-        EXPECT_LT((fast - acc).cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, acc.cwiseAbs().maxCoeff()))
+        EXPECT_LT((fast - acc).cwiseAbs().maxCoeff(),
+                  1e-9 * std::max(1.0, acc.cwiseAbs().maxCoeff()))
             << c.label;
       }
     }
@@ -554,15 +563,14 @@ TEST(SpatialArm, KineticEnergyIsTheSumOverLinksIncludingFingers) {
             for (int j = 0; j < 3; ++j) r(i, j) = f.M(i, j);
           return r;
         };
-        const Eigen::Vector3d v =
-            (pos(-2 * h) - 8 * pos(-h) + 8 * pos(h) - pos(2 * h)) / (12 * h);
+        const Eigen::Vector3d v = (pos(-2 * h) - 8 * pos(-h) + 8 * pos(h) - pos(2 * h)) / (12 * h);
         const Eigen::Matrix3d rdot =
             (rot(-2 * h) - 8 * rot(-h) + 8 * rot(h) - rot(2 * h)) / (12 * h);
         const Eigen::Matrix3d r0 = rot(0);
         const Eigen::Matrix3d skew = rdot * r0.transpose();  // [ω]× in world coordinates
-        const Eigen::Vector3d omega = 0.5 * Eigen::Vector3d(skew(2, 1) - skew(1, 2),
-                                                            skew(0, 2) - skew(2, 0),
-                                                            skew(1, 0) - skew(0, 1));
+        const Eigen::Vector3d omega =
+            0.5 * Eigen::Vector3d(skew(2, 1) - skew(1, 2), skew(0, 2) - skew(2, 0),
+                                  skew(1, 0) - skew(0, 1));
         Eigen::Matrix3d ic;
         ic << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
         const Eigen::Matrix3d iw = r0 * ic * r0.transpose();

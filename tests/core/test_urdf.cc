@@ -43,7 +43,7 @@ std::string Edit(std::string text, const std::string& from, const std::string& t
 
 // Parses with stdout and stderr captured: FromUrdf must print nothing, whatever the input.
 StatusOr<std::shared_ptr<const SpatialArm>> ParseQuietly(const std::string& urdf,
-                                                          const UrdfOptions& options) {
+                                                         const UrdfOptions& options) {
   ::testing::internal::CaptureStdout();
   ::testing::internal::CaptureStderr();
   StatusOr<std::shared_ptr<const SpatialArm>> arm = SpatialArm::FromUrdf(urdf, options);
@@ -92,8 +92,9 @@ TEST(UrdfErrors, BadNumbersAreRejectedByUrdfdomWithTheLinkOrJointNamed) {
   ExpectError(Edit(Panda(), R"(<origin rpy="1.5707963267948966 0 0" xyz="0.0825 0 0"/>)",
                    R"(<origin rpy="1.5707963267948966 0 0" xyz="nan 0 0"/>)"),
               PandaOptions(), "urdf_xml", {"panda_joint4"});
-  ExpectError(Edit(Panda(), R"(lower="-3.0718" upper="-0.0698")", R"(lower="-inf" upper="-0.0698")"),
-              PandaOptions(), "urdf_xml", {"panda_joint4"});
+  ExpectError(
+      Edit(Panda(), R"(lower="-3.0718" upper="-0.0698")", R"(lower="-inf" upper="-0.0698")"),
+      PandaOptions(), "urdf_xml", {"panda_joint4"});
   ExpectError(Edit(Panda(), R"(<origin rpy="0 0 0" xyz="0 0 0.333"/>)",
                    R"(<origin rpy="0 0 0" xyz="0 0 0.333"/><axis xyz="0 nan 1"/>)"),
               PandaOptions(), "urdf_xml", {"panda_joint1"});
@@ -226,8 +227,8 @@ TEST(UrdfErrors, NegativeMass) {
 }
 
 TEST(UrdfErrors, ZeroMassWithNonZeroInertia) {
-  ExpectError(Edit(Panda(), R"(<mass value="3.228604"/>)", R"(<mass value="0"/>)"),
-              PandaOptions(), "urdf_xml", {"panda_link3", "mass is 0"});
+  ExpectError(Edit(Panda(), R"(<mass value="3.228604"/>)", R"(<mass value="0"/>)"), PandaOptions(),
+              "urdf_xml", {"panda_link3", "mass is 0"});
 }
 
 TEST(UrdfErrors, InertiaNotPositiveSemidefinite) {
@@ -249,17 +250,17 @@ TEST(UrdfErrors, ZeroLengthAxis) {
 }
 
 TEST(UrdfErrors, LowerLimitAboveUpper) {
-  ExpectError(Edit(Panda(), R"(lower="-3.0718" upper="-0.0698")", R"(lower="-0.0698" upper="-3.0718")"),
-              PandaOptions(), "urdf_xml", {"panda_joint4", "exceeds upper"});
+  ExpectError(
+      Edit(Panda(), R"(lower="-3.0718" upper="-0.0698")", R"(lower="-0.0698" upper="-3.0718")"),
+      PandaOptions(), "urdf_xml", {"panda_joint4", "exceeds upper"});
 }
 
 // ---------------------------------------------------------------------------------------------
 // What FromUrdf reads.
 
 TEST(UrdfModel, NonUnitAxesAreNormalized) {
-  const std::string scaled =
-      Edit(Panda(), R"(<origin rpy="0 0 0" xyz="0 0 0.333"/>)",
-           R"(<origin rpy="0 0 0" xyz="0 0 0.333"/><axis xyz="0 0 3.5"/>)");
+  const std::string scaled = Edit(Panda(), R"(<origin rpy="0 0 0" xyz="0 0 0.333"/>)",
+                                  R"(<origin rpy="0 0 0" xyz="0 0 0.333"/><axis xyz="0 0 3.5"/>)");
   const StatusOr<std::shared_ptr<const SpatialArm>> a = ParseQuietly(scaled, PandaOptions());
   const StatusOr<std::shared_ptr<const SpatialArm>> b = ParseQuietly(Panda(), PandaOptions());
   ASSERT_THAT(a, IsOk());
@@ -313,6 +314,11 @@ TEST(UrdfModel, JointTypesLimitsAndLockedJoints) {
   EXPECT_EQ(s.joints()[2].upper, 0.25);
   EXPECT_EQ(s.joints()[2].max_velocity, 0.5);
   EXPECT_EQ(s.locked_joints(), std::vector<std::string>{"wrist_side"});
+  EXPECT_THAT(s.limits().Validate(3, "limits"), IsOk());
+  EXPECT_EQ(s.limits().periodic, (std::vector<bool>{false, true, false}));
+  EXPECT_EQ(s.limits().lower[0], -1.5);
+  EXPECT_EQ(s.limits().upper[2], 0.25);
+  EXPECT_FALSE(s.limits().IsBounded(1));
   // The side body (locked at 0) moves with joint "cont": it is in body 1.
   EXPECT_DOUBLE_EQ(s.body_inertia(1).mass, 1.5);
   EXPECT_DOUBLE_EQ(s.moving_mass(), 3.5);
@@ -391,7 +397,8 @@ TEST(Sha256, FipsTestVectors) {
   EXPECT_EQ(Hex(internal::Sha256(std::string(1000000, 'a'))),
             "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
   // Lengths around the padding boundary (55, 56, 64 bytes) differ from each other.
-  EXPECT_NE(Hex(internal::Sha256(std::string(55, 'a'))), Hex(internal::Sha256(std::string(56, 'a'))));
+  EXPECT_NE(Hex(internal::Sha256(std::string(55, 'a'))),
+            Hex(internal::Sha256(std::string(56, 'a'))));
   EXPECT_EQ(Hex(internal::Sha256(std::string(64, 'a'))),
             "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
 }
@@ -433,10 +440,12 @@ TEST(UrdfCache, HitReturnsTheSameObjectWithoutParsing) {
   // Caps hold on hits too.
   UrdfOptions small = PandaOptions();
   small.max_links = 3;
-  EXPECT_THAT(cache.Get(Panda(), small), IsErrorWithField(StatusCode::kInvalidArgument, "urdf_xml"));
+  EXPECT_THAT(cache.Get(Panda(), small),
+              IsErrorWithField(StatusCode::kInvalidArgument, "urdf_xml"));
   small = PandaOptions();
   small.max_bytes = 100;
-  EXPECT_THAT(cache.Get(Panda(), small), IsErrorWithField(StatusCode::kInvalidArgument, "urdf_xml"));
+  EXPECT_THAT(cache.Get(Panda(), small),
+              IsErrorWithField(StatusCode::kInvalidArgument, "urdf_xml"));
 }
 
 TEST(UrdfCache, CapacityInEntriesAndBytesIsRespectedLeastRecentlyUsedFirst) {
@@ -456,7 +465,8 @@ TEST(UrdfCache, CapacityInEntriesAndBytesIsRespectedLeastRecentlyUsedFirst) {
 
   // Bytes: room for about two Panda texts.
   UrdfCache small(100, 2 * Panda().size() + 4000);
-  for (int i = 0; i < 5; ++i) ASSERT_THAT(small.Get(Panda() + std::string(i, ' '), PandaOptions()), IsOk());
+  for (int i = 0; i < 5; ++i)
+    ASSERT_THAT(small.Get(Panda() + std::string(i, ' '), PandaOptions()), IsOk());
   EXPECT_LE(small.stats().bytes, 2 * Panda().size() + 4000);
   EXPECT_LE(small.stats().entries, 2u);
   EXPECT_GE(small.stats().entries, 1u);

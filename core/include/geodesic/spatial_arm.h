@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "geodesic/metric.h"
+#include "geodesic/robot.h"
 #include "geodesic/status.h"
 
 namespace geodesic {
@@ -100,6 +101,10 @@ class SpatialArm {
   const std::vector<JointInfo>& joints() const { return joints_; }
   /// Movable joints of the URDF that are not on the chain, held at q = 0.
   const std::vector<std::string>& locked_joints() const { return locked_joints_; }
+  /// The chain joints' position limits as robot.h's JointLimits (what Robot::limits() returns):
+  /// revolute and prismatic joints bounded by their <limit>, continuous joints unbounded and
+  /// periodic.
+  const JointLimits& limits() const { return limits_; }
   const std::string& base_link() const { return base_link_; }
   const std::string& end_effector_link() const { return end_effector_link_; }
 
@@ -134,8 +139,7 @@ class SpatialArm {
   /// d2g[k*n+l] = ∂²g/∂q_k∂q_l (see MetricEval in metric.h; calls out->Resize(n, order)).
   /// order in {0, 1, 2}. Thread-safe; allocation-free once `out` is sized (and after the first
   /// call in a thread). Terms with weight 0 cost nothing.
-  void WeightedMetric(const VectorRef& q, const MetricWeights& w, int order,
-                      MetricEval* out) const;
+  void WeightedMetric(const VectorRef& q, const MetricWeights& w, int order, MetricEval* out) const;
 
   /// The geodesic equation's pieces in O(n²) by recursive algorithms, without ∂g: g(q) (as
   /// WeightedMetric at order 0) and r = −(Σ_j ∂_j g q̇_j) q̇ + ½[q̇ᵀ ∂_m g q̇]_m, so that the
@@ -178,6 +182,7 @@ class SpatialArm {
   std::string end_effector_link_;
   std::vector<JointInfo> joints_;
   std::vector<std::string> locked_joints_;
+  JointLimits limits_;
   std::vector<Body> bodies_;
   Eigen::Vector3d ee_in_last_ = Eigen::Vector3d::Zero();  // end effector in the last body's frame
 };

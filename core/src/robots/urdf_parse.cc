@@ -143,6 +143,11 @@ class ScopedCapture {
       // Leaked on purpose: console_bridge keeps the pointer for the life of the process.
       static CaptureHandler* handler = new CaptureHandler(console_bridge::getOutputHandler());
       console_bridge::useOutputHandler(handler);
+      // Errors must reach the handler: some urdfdom errors are visible nowhere else (see
+      // FromUrdf). console_bridge's default level (WARN) passes them; a stricter one is relaxed.
+      if (console_bridge::getLogLevel() > console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+        console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
+      }
     });
     saved_ = t_capture;
     t_capture = buffer;
@@ -273,8 +278,8 @@ Status ValidateInertial(const urdf::Link& link) {
   const double tol = 1e-9 * std::max(ev.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
   if (ev[0] < -tol) {
     return UrdfError(who + ": inertia tensor is not positive semidefinite (principal moments " +
-                     FormatDouble(ev[0]) + ", " + FormatDouble(ev[1]) + ", " +
-                     FormatDouble(ev[2]) + ")");
+                     FormatDouble(ev[0]) + ", " + FormatDouble(ev[1]) + ", " + FormatDouble(ev[2]) +
+                     ")");
   }
   if (ev[0] + ev[1] < ev[2] - tol) {
     return UrdfError(who + ": principal moments " + FormatDouble(ev[0]) + ", " +
@@ -314,13 +319,12 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
   const std::string base_name = options.base_link.empty() ? root->name : options.base_link;
   const urdf::LinkConstSharedPtr base = model.getLink(base_name);
   if (!base) {
-    return InvalidArgumentError("base_link", "unknown link '" + base_name + "' in robot '" +
-                                                 model.getName() + "'");
+    return InvalidArgumentError(
+        "base_link", "unknown link '" + base_name + "' in robot '" + model.getName() + "'");
   }
   const urdf::LinkConstSharedPtr ee = model.getLink(options.end_effector_link);
   if (!ee) {
-    return InvalidArgumentError("end_effector_link", "unknown link '" +
-                                                         options.end_effector_link +
+    return InvalidArgumentError("end_effector_link", "unknown link '" + options.end_effector_link +
                                                          "' in robot '" + model.getName() + "'");
   }
 
@@ -338,9 +342,9 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
     link = model.getLink(link->parent_joint->parent_link_name);
   }
   if (!link || link->name != base_name) {
-    return InvalidArgumentError("end_effector_link",
-                                "no path from base_link '" + base_name + "' down to '" +
-                                    options.end_effector_link + "': it is not below it");
+    return InvalidArgumentError("end_effector_link", "no path from base_link '" + base_name +
+                                                         "' down to '" + options.end_effector_link +
+                                                         "': it is not below it");
   }
   std::reverse(path.begin(), path.end());
 
@@ -382,6 +386,12 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
     arm->joints_.push_back(std::move(info));
   }
   const int n = static_cast<int>(arm->joints_.size());
+  arm->limits_ = JointLimits::Unbounded(n, /*periodic=*/false);
+  for (int i = 0; i < n; ++i) {
+    arm->limits_.lower[i] = arm->joints_[i].lower;
+    arm->limits_.upper[i] = arm->joints_[i].upper;
+    arm->limits_.periodic[i] = arm->joints_[i].type == JointType::kContinuous;
+  }
   if (n == 0) {
     return InvalidArgumentError("end_effector_link", "no movable joint between base_link '" +
                                                          base_name + "' and '" +
@@ -486,8 +496,8 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArm::FromUrdf(const std::stri
     return InvalidArgumentError("end_effector_link", "is required (the end-effector link name)");
   }
   if (urdf_xml.size() > options.max_bytes) {
-    return UrdfError("URDF text is " + std::to_string(urdf_xml.size()) +
-                     " bytes; the cap is " + std::to_string(options.max_bytes) + " bytes");
+    return UrdfError("URDF text is " + std::to_string(urdf_xml.size()) + " bytes; the cap is " +
+                     std::to_string(options.max_bytes) + " bytes");
   }
   const long links = CountLinkTags(urdf_xml);
   if (links > options.max_links) {
@@ -496,8 +506,8 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArm::FromUrdf(const std::stri
   }
   const int depth = MaxXmlDepth(urdf_xml);
   if (depth > kMaxXmlDepth) {
-    return UrdfError("XML elements are nested " + std::to_string(depth) +
-                     " deep; at most " + std::to_string(kMaxXmlDepth) + " levels are accepted");
+    return UrdfError("XML elements are nested " + std::to_string(depth) + " deep; at most " +
+                     std::to_string(kMaxXmlDepth) + " levels are accepted");
   }
 
   Captured captured;
