@@ -45,9 +45,11 @@ struct SpatialArmWorkspace {
   Matrix6Xd U;                       // U(j,a,b) at column (j*n+a)*n+b, j < a <= b
   Matrix6Xd Q;                       // Q(b,j,a) at column (b*n+j)*n+a, j < a <= b
   Eigen::Matrix3Xd jv, jw;           // J_v, J_ω
-  Eigen::Matrix3Xd H, Tv, W, W2;     // Jacobian derivatives, layouts at JvDerivatives
+  Eigen::Matrix3Xd H;                // H(j,k) = ∂²p/∂q_j∂q_k at column j*n+k
+  Eigen::Matrix3Xd Tv;               // ∂³p at column (a*n+b)*n+c, a <= b <= c
+  Eigen::Matrix3Xd W;                // W(j,k) = ∂ω_j/∂q_k at column j*n+k, k < j
+  Eigen::Matrix3Xd W2;               // ∂²ω_j/∂q_a∂q_b at column (j*n+a)*n+b, a <= b < j
   Eigen::Vector3d pe = Eigen::Vector3d::Zero();  // end-effector position
-  MatrixXd Y;                                    // n × n product-rule scratch
   // GeodesicForce scratch.
   Matrix6Xd vel, acc;
   Eigen::VectorXd tau;
@@ -79,7 +81,6 @@ struct SpatialArmWorkspace {
       Grow(&U, 6, m3);
       Grow(&Q, 6, m3);
     }
-    if (order >= 1 && (need_v || need_w) && Y.rows() < m1) Y.resize(m1, m1);
     if (order >= 2 && need_v) Grow(&Tv, 3, m3);
     if (order >= 2 && need_w) Grow(&W2, 3, m3);
   }
@@ -103,6 +104,12 @@ SpatialArmWorkspace& ThreadWorkspace() {
   return ws;
 }
 
+inline void Sort3(int& a, int& b, int& c) {
+  if (a > b) std::swap(a, b);
+  if (b > c) std::swap(b, c);
+  if (a > b) std::swap(a, b);
+}
+
 // Copies the upper triangle of the leading n × n block into the lower one.
 inline void MirrorUpper(int n, MatrixXd* m) {
   MatrixXd& a = *m;
@@ -111,12 +118,8 @@ inline void MirrorUpper(int n, MatrixXd* m) {
   }
 }
 
-// Layouts (k, r: derivative indices; j: Jacobian column), chosen so that for fixed derivative
-// indices the n columns are contiguous and the product-rule sums become small matrix products:
-//   H.col(k*n + j)       = ∂J_v,j/∂q_k       = ω_min(j,k) × J_v,max(j,k)
-//   Tv.col((k*n+r)*n + j) = ∂²J_v,j/∂q_k∂q_r = ω_a × (ω_b × J_v,c), (a, b, c) = sort(j, k, r)
-//   W.col(k*n + j)       = ∂ω_j/∂q_k         = ω_k × ω_j for k < j, else 0
-//   W2.col((k*n+r)*n + j) = ∂²ω_j/∂q_k∂q_r   = ω_a × (ω_b × ω_j) for (a, b) = sort(k, r), b < j
+// H(j,k) = ∂J_v,j/∂q_k = ω_min(j,k) × J_v,max(j,k) (order >= 1) and
+// Tv(a,b,c) = ∂³p/∂q_a∂q_b∂q_c = ω_a × (ω_b × J_v,c) for a <= b <= c (order 2).
 void JvDerivatives(int n, int order, SpatialArmWorkspace* ws) {
   const Eigen::Index nn = n;
   if (order >= 1) {
@@ -130,62 +133,43 @@ void JvDerivatives(int n, int order, SpatialArmWorkspace* ws) {
     }
   }
   if (order >= 2) {
-    // Fully symmetric in its three indices: compute each sorted triple once, then scatter.
     for (int a = 0; a < n; ++a) {
       const Eigen::Vector3d wa = ws->jw.col(a);
       for (int b = a; b < n; ++b) {
         const Eigen::Vector3d wb = ws->jw.col(b);
-        for (int c = b; c < n; ++c) {
-          const Eigen::Vector3d t = wa.cross(wb.cross(ws->jv.col(c)));
-          ws->Tv.col((a * nn + b) * nn + c) = t;
-          ws->Tv.col((a * nn + c) * nn + b) = t;
-          ws->Tv.col((b * nn + a) * nn + c) = t;
-          ws->Tv.col((b * nn + c) * nn + a) = t;
-          ws->Tv.col((c * nn + a) * nn + b) = t;
-          ws->Tv.col((c * nn + b) * nn + a) = t;
+        for (int e = b; e < n; ++e) {
+          ws->Tv.col((a * nn + b) * nn + e) = wa.cross(wb.cross(ws->jv.col(e)));
         }
       }
     }
   }
 }
 
+// W(j,k) = ∂ω_j/∂q_k = ω_k × ω_j for k < j, else 0 (order >= 1), and
+// W2(j,a,b) = ∂²ω_j/∂q_a∂q_b = ω_a × (ω_b × ω_j) for a <= b < j (order 2).
 void JwDerivatives(int n, int order, SpatialArmWorkspace* ws) {
   const Eigen::Index nn = n;
   const Eigen::Matrix3Xd& jw = ws->jw;
   if (order >= 1) {
-    for (int k = 0; k < n; ++k) {
-      for (int j = 0; j < n; ++j) {
+    for (int j = 0; j < n; ++j) {
+      for (int k = 0; k < n; ++k) {
         if (k < j) {
-          ws->W.col(k * nn + j) = jw.col(k).cross(jw.col(j));
+          ws->W.col(j * nn + k) = jw.col(k).cross(jw.col(j));
         } else {
-          ws->W.col(k * nn + j).setZero();
+          ws->W.col(j * nn + k).setZero();
         }
       }
     }
   }
   if (order >= 2) {
-    for (int a = 0; a < n; ++a) {
-      for (int b = a; b < n; ++b) {
-        for (int j = 0; j < n; ++j) {
-          if (b < j) {
-            const Eigen::Vector3d t = jw.col(a).cross(jw.col(b).cross(jw.col(j)));
-            ws->W2.col((a * nn + b) * nn + j) = t;
-            ws->W2.col((b * nn + a) * nn + j) = t;
-          } else {
-            ws->W2.col((a * nn + b) * nn + j).setZero();
-            ws->W2.col((b * nn + a) * nn + j).setZero();
-          }
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector3d wj = jw.col(j);
+      for (int a = 0; a < j; ++a) {
+        for (int b = a; b < j; ++b) {
+          ws->W2.col((j * nn + a) * nn + b) = jw.col(a).cross(jw.col(b).cross(wj));
         }
       }
     }
-  }
-}
-
-// d(j, l) += c·(y(j, l) + y(l, j)) on the upper triangle: the symmetric part of a product-rule
-// term AᵀB + BᵀA given y = AᵀB.
-void AddSymmetrized(int n, double c, const Eigen::Ref<const MatrixXd>& y, MatrixXd* d) {
-  for (int l = 0; l < n; ++l) {
-    for (int j = 0; j <= l; ++j) (*d)(j, l) += c * (y(j, l) + y(l, j));
   }
 }
 
@@ -317,11 +301,22 @@ void SpatialArm::EndEffectorJacobianDerivatives(const VectorRef& q,
   if (d2jv != nullptr) fill(d2jv, static_cast<size_t>(n) * n);
   if (d2jw != nullptr) fill(d2jw, static_cast<size_t>(n) * n);
   for (int k = 0; k < n; ++k) {
-    if (djv != nullptr) (*djv)[k] = ws.H.middleCols(k * nn, nn);
-    if (djw != nullptr) (*djw)[k] = ws.W.middleCols(k * nn, nn);
-    for (int l = 0; l < n; ++l) {
-      if (d2jv != nullptr) (*d2jv)[k * n + l] = ws.Tv.middleCols((k * nn + l) * nn, nn);
-      if (d2jw != nullptr) (*d2jw)[k * n + l] = ws.W2.middleCols((k * nn + l) * nn, nn);
+    for (int j = 0; j < n; ++j) {
+      if (djv != nullptr) (*djv)[k].col(j) = ws.H.col(j * nn + k);
+      if (djw != nullptr) (*djw)[k].col(j) = ws.W.col(j * nn + k);
+      for (int l = 0; l < n; ++l) {
+        int a = j, b = k, c = l;
+        Sort3(a, b, c);
+        if (d2jv != nullptr) (*d2jv)[k * n + l].col(j) = ws.Tv.col((a * nn + b) * nn + c);
+        if (d2jw != nullptr) {
+          const int lo = std::min(k, l), hi = std::max(k, l);
+          if (hi < j) {
+            (*d2jw)[k * n + l].col(j) = ws.W2.col((j * nn + lo) * nn + hi);
+          } else {
+            (*d2jw)[k * n + l].col(j).setZero();
+          }
+        }
+      }
     }
   }
 }
@@ -427,23 +422,33 @@ void SpatialArm::WeightedMetric(const VectorRef& q, const MetricWeights& w, int 
       for (int j = 0; j <= l; ++j) out->g(j, l) += c * jv.col(j).dot(jv.col(l));
     }
     JvDerivatives(n, order, &ws);
-    // ∂_k G = H_kᵀJ_v + J_vᵀH_k and ∂²_kr G = X_krᵀJ_v + J_vᵀX_kr + H_kᵀH_r + H_rᵀH_k, with H_k,
-    // X_kr the 3 × n blocks of ∂J_v/∂q_k and ∂²J_v/∂q_k∂q_r.
     if (order >= 1) {
       for (int k = 0; k < n; ++k) {
-        ws.Y.topLeftCorner(nn, nn).noalias() =
-            ws.H.middleCols(k * nn, nn).transpose() * jv.leftCols(nn);
-        AddSymmetrized(n, c, ws.Y.topLeftCorner(nn, nn), &out->dg[k]);
+        MatrixXd& d = out->dg[k];
+        for (int l = 0; l < n; ++l) {
+          for (int j = 0; j <= l; ++j) {
+            d(j, l) +=
+                c * (ws.H.col(j * nn + k).dot(jv.col(l)) + jv.col(j).dot(ws.H.col(l * nn + k)));
+          }
+        }
       }
     }
     if (order >= 2) {
       for (int k = 0; k < n; ++k) {
         for (int r = k; r < n; ++r) {
-          ws.Y.topLeftCorner(nn, nn).noalias() =
-              ws.Tv.middleCols((k * nn + r) * nn, nn).transpose() * jv.leftCols(nn);
-          ws.Y.topLeftCorner(nn, nn).noalias() +=
-              ws.H.middleCols(k * nn, nn).transpose() * ws.H.middleCols(r * nn, nn);
-          AddSymmetrized(n, c, ws.Y.topLeftCorner(nn, nn), &out->d2g[k * n + r]);
+          MatrixXd& d = out->d2g[k * n + r];
+          for (int l = 0; l < n; ++l) {
+            int x = l, y = k, z = r;
+            Sort3(x, y, z);
+            const Eigen::Vector3d tl = ws.Tv.col((x * nn + y) * nn + z);
+            for (int j = 0; j <= l; ++j) {
+              int u = j, v = k, s = r;
+              Sort3(u, v, s);
+              d(j, l) += c * (ws.Tv.col((u * nn + v) * nn + s).dot(jv.col(l)) +
+                              ws.H.col(j * nn + k).dot(ws.H.col(l * nn + r)) +
+                              ws.H.col(j * nn + r).dot(ws.H.col(l * nn + k)) + jv.col(j).dot(tl));
+            }
+          }
         }
       }
     }
@@ -458,19 +463,29 @@ void SpatialArm::WeightedMetric(const VectorRef& q, const MetricWeights& w, int 
     JwDerivatives(n, order, &ws);
     if (order >= 1) {
       for (int k = 0; k < n; ++k) {
-        ws.Y.topLeftCorner(nn, nn).noalias() =
-            ws.W.middleCols(k * nn, nn).transpose() * jw.leftCols(nn);
-        AddSymmetrized(n, c, ws.Y.topLeftCorner(nn, nn), &out->dg[k]);
+        MatrixXd& d = out->dg[k];
+        for (int l = k + 1; l < n; ++l) {
+          // W(j,k) = 0 unless k < j: only columns l > k get anything.
+          for (int j = 0; j <= l; ++j) {
+            d(j, l) +=
+                c * (ws.W.col(j * nn + k).dot(jw.col(l)) + jw.col(j).dot(ws.W.col(l * nn + k)));
+          }
+        }
       }
     }
     if (order >= 2) {
       for (int k = 0; k < n; ++k) {
         for (int r = k; r < n; ++r) {
-          ws.Y.topLeftCorner(nn, nn).noalias() =
-              ws.W2.middleCols((k * nn + r) * nn, nn).transpose() * jw.leftCols(nn);
-          ws.Y.topLeftCorner(nn, nn).noalias() +=
-              ws.W.middleCols(k * nn, nn).transpose() * ws.W.middleCols(r * nn, nn);
-          AddSymmetrized(n, c, ws.Y.topLeftCorner(nn, nn), &out->d2g[k * n + r]);
+          MatrixXd& d = out->d2g[k * n + r];
+          for (int l = k + 1; l < n; ++l) {
+            for (int j = 0; j <= l; ++j) {
+              double v = ws.W.col(j * nn + k).dot(ws.W.col(l * nn + r)) +
+                         ws.W.col(j * nn + r).dot(ws.W.col(l * nn + k));
+              if (r < j) v += ws.W2.col((j * nn + k) * nn + r).dot(jw.col(l));
+              if (r < l) v += jw.col(j).dot(ws.W2.col((l * nn + k) * nn + r));
+              d(j, l) += c * v;
+            }
+          }
         }
       }
     }
