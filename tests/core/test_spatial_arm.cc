@@ -528,6 +528,7 @@ TEST(SpatialArm, KineticEnergyIsTheSumOverLinksIncludingFingers) {
     }
     auto rng = SeededRng(61);
     const int n = c.arm->dof();
+    double worst = 0;
     for (int t = 0; t < 5; ++t) {
       const Eigen::VectorXd q = RandomConfiguration(rng, *c.arm);
       const Eigen::VectorXd qd = testing::RandomVector(rng, n, -1.5, 1.5);
@@ -580,8 +581,11 @@ TEST(SpatialArm, KineticEnergyIsTheSumOverLinksIncludingFingers) {
       c.arm->WeightedMetric(q, MetricWeights{0, 0, 1}, 0, &e);
       const double mine = 0.5 * qd.dot(e.g * qd);
       // Links fixed to the base have v = ω = 0 and contribute nothing either way.
+      // The stencils leave about 2e-12 of the energy (worst seen); 1e-10 is a 50× margin.
       EXPECT_NEAR(mine, energy, 1e-10 * energy) << name << " q = " << q.transpose();
+      worst = std::max(worst, std::abs(mine - energy) / energy);
     }
+    std::cout << "[ worst    ] " << name << ": kinetic energy rel " << worst << std::endl;
   }
 }
 

@@ -149,8 +149,9 @@ TEST(UrdfErrors, DeeplyNestedXmlIsRefusedBeforeTinyXmlRecursesIntoIt) {
 }
 
 TEST(UrdfLongChain, TwoThousandLinksParseWhenTheCapsAllowIt) {
-  // urdfdom 3.0.1 recurses once per level of the tree: with 8 MiB of stack 10⁵ links still
-  // parse (about 6 s), with 256 KiB 10⁴ crash; the default cap (1024 links) stays far below.
+  // urdfdom 3.0.1 recurses once per level of the tree, about 75 bytes of stack per level: with
+  // 256 KiB of stack 3000 links parse and 4000 crash; with 8 MiB 10⁵ links still parse (in about
+  // 6 s). The default cap (1024 links) needs under 80 KiB.
   const int n = 2000;
   UrdfOptions o;
   o.end_effector_link = "l" + std::to_string(n);
