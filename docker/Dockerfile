@@ -20,6 +20,7 @@ RUN apt-get -o Acquire::Languages=none update \
       g++ cmake ninja-build pkg-config ccache \
       libeigen3-dev coinor-libipopt-dev libblas-dev liblapack-dev \
       libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc grpc-proto \
+      liburdfdom-dev \
       libspdlog-dev libfmt-dev libcli11-dev \
  && rm -rf /var/lib/apt/lists/*
 
