@@ -8,6 +8,7 @@
 #include "geodesic/planar_arm.h"
 #include "geodesic/robot_metric.h"
 #include "geodesic/robots.h"
+#include "geodesic/spatial_arm.h"
 #include "google/rpc/error_details.pb.h"
 #include "google/rpc/status.pb.h"
 
@@ -56,9 +57,29 @@ StatusOr<RobotPtr> PlanarFromProto(const v1::PlanarChain& chain, const ServiceLi
   return RobotPtr(std::move(*arm));
 }
 
+// Errors are relative to the request's robot.urdf message.
+StatusOr<RobotPtr> UrdfFromProto(const v1::UrdfModel& urdf, const ServiceLimits& limits,
+                                 UrdfCache* cache, std::string* label) {
+  UrdfOptions options;
+  options.end_effector_link = urdf.end_effector_link();
+  options.base_link = urdf.base_link();
+  options.max_bytes = static_cast<size_t>(limits.max_urdf_bytes);
+  options.max_links = limits.max_urdf_links;
+  StatusOr<std::shared_ptr<const SpatialArm>> arm = cache->Get(urdf.urdf_xml(), options);
+  if (!arm.ok()) return arm.status();
+  if ((*arm)->dof() > limits.max_dof) {
+    return InvalidArgumentError(
+        "end_effector_link", fmt::format("the chain to it has {} joints, more than this server's "
+                                         "cap of {}",
+                                         (*arm)->dof(), limits.max_dof));
+  }
+  *label = "urdf:" + (*arm)->name();
+  return RobotPtr(*arm);
+}
+
 // Errors are relative to the request's robot message.
 StatusOr<RobotPtr> RobotFromProto(const v1::Robot& robot, const ServiceLimits& limits,
-                                  std::string* label) {
+                                  UrdfCache* urdf_cache, std::string* label) {
   switch (robot.model_case()) {
     case v1::Robot::kBuiltinName:
       *label = robot.builtin_name();
@@ -68,12 +89,15 @@ StatusOr<RobotPtr> RobotFromProto(const v1::Robot& robot, const ServiceLimits& l
       if (!arm.ok()) return arm.status().WithFieldPrefix("planar");
       return arm;
     }
-    case v1::Robot::kUrdf:  // The service answers UNIMPLEMENTED before getting here.
-      return InvalidArgumentError("urdf", "URDF robots are not supported yet");
+    case v1::Robot::kUrdf: {
+      StatusOr<RobotPtr> arm = UrdfFromProto(robot.urdf(), limits, urdf_cache, label);
+      if (!arm.ok()) return arm.status().WithFieldPrefix("urdf");
+      return arm;
+    }
     case v1::Robot::MODEL_NOT_SET:
       break;
   }
-  return InvalidArgumentError("", "is required: set builtin_name or planar");
+  return InvalidArgumentError("", "is required: set builtin_name, planar or urdf");
 }
 
 StatusOr<MetricSpec> MetricSpecFromProto(const v1::Metric& metric) {
@@ -90,15 +114,32 @@ StatusOr<MetricSpec> MetricSpecFromProto(const v1::Metric& metric) {
       spec.c = metric.has_c() ? metric.c() : 1.0;
       spec.d = metric.has_d() ? metric.d() : 1.0;
       break;
+    case v1::METRIC_KIND_POSE:
+      spec.kind = MetricKind::kPose;
+      spec.rho = metric.has_rho() ? metric.rho() : 1.0;
+      break;
     case v1::METRIC_KIND_UNSPECIFIED:
-      return InvalidArgumentError(
-          "metric.kind",
-          "is required: METRIC_KIND_ARC_LENGTH, METRIC_KIND_KINETIC or METRIC_KIND_COMBINED");
+      return InvalidArgumentError("metric.kind",
+                                  "is required: METRIC_KIND_ARC_LENGTH, METRIC_KIND_KINETIC, "
+                                  "METRIC_KIND_COMBINED or METRIC_KIND_POSE");
     default:
       return InvalidArgumentError("metric.kind",
                                   fmt::format("unknown value {}", static_cast<int>(metric.kind())));
   }
+  spec.armature = VectorFromProto(metric.armature());
   return spec;
+}
+
+v1::JointType JointTypeToProto(JointType type) {
+  switch (type) {
+    case JointType::kRevolute:
+      return v1::JOINT_TYPE_REVOLUTE;
+    case JointType::kContinuous:
+      return v1::JOINT_TYPE_CONTINUOUS;
+    case JointType::kPrismatic:
+      return v1::JOINT_TYPE_PRISMATIC;
+  }
+  return v1::JOINT_TYPE_UNSPECIFIED;
 }
 
 // Sampling from a request (unset: 101 samples), capped at this server's sample cap.
@@ -154,9 +195,9 @@ StatusOr<TwoPointMethod> MethodFromProto(v1::SolverMethod method) {
 }  // namespace
 
 StatusOr<Model> ModelFromProto(const v1::Robot& robot, const v1::Metric& metric,
-                               const ServiceLimits& limits) {
+                               const ServiceLimits& limits, UrdfCache* urdf_cache) {
   Model model;
-  StatusOr<RobotPtr> r = RobotFromProto(robot, limits, &model.robot_label);
+  StatusOr<RobotPtr> r = RobotFromProto(robot, limits, urdf_cache, &model.robot_label);
   if (!r.ok()) return r.status().WithFieldPrefix("robot");
   model.robot = std::move(*r);
   StatusOr<MetricSpec> spec = MetricSpecFromProto(metric);
@@ -269,10 +310,29 @@ void MatrixToProto(const MatrixXd& m, v1::Matrix* out) {
   }
 }
 
+void ChainInfoToProto(const Robot& robot, v1::ChainInfo* out) {
+  out->set_robot(robot.name());
+  out->set_dof(robot.dof());
+  for (const JointInfo& joint : robot.joints()) {
+    v1::Joint* j = out->add_joints();
+    j->set_name(joint.name);
+    j->set_type(JointTypeToProto(joint.type));
+    j->set_lower(joint.lower);
+    j->set_upper(joint.upper);
+    j->set_max_velocity(joint.max_velocity);
+  }
+  if (const auto* arm = dynamic_cast<const SpatialArm*>(&robot)) {
+    out->set_base_link(arm->base_link());
+    out->set_end_effector_link(arm->end_effector_link());
+    for (const std::string& name : arm->locked_joints()) out->add_locked_joints(name);
+  }
+}
+
 void RobotInfoToProto(const Robot& robot, const std::string& description, v1::RobotInfo* out) {
   out->set_name(robot.name());
   out->set_dof(robot.dof());
   out->set_description(description);
+  ChainInfoToProto(robot, out->mutable_chain());
   const auto* arm = dynamic_cast<const PlanarArm*>(&robot);
   if (arm == nullptr) return;
   out->mutable_planar()->mutable_link_lengths()->Add(arm->lengths().begin(), arm->lengths().end());

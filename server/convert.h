@@ -13,6 +13,7 @@
 #include "geodesic/shooting.h"
 #include "geodesic/status.h"
 #include "geodesic/two_point.h"
+#include "geodesic/urdf_cache.h"
 #include "geodesic/v1/geodesic.pb.h"
 #include "service_limits.h"
 
@@ -27,9 +28,10 @@ struct Model {
   std::string robot_label;  ///< builtin name or "planar(n)", for logs
 };
 
-/// Robot + metric from a request. Errors name "robot...", "metric...".
+/// Robot + metric from a request; URDF robots through `urdf_cache`. Errors name "robot...",
+/// "metric...".
 StatusOr<Model> ModelFromProto(const v1::Robot& robot, const v1::Metric& metric,
-                               const ServiceLimits& limits);
+                               const ServiceLimits& limits, UrdfCache* urdf_cache);
 
 VectorXd VectorFromProto(const google::protobuf::RepeatedField<double>& values);
 
@@ -55,6 +57,8 @@ void SampleToProto(const Sample& sample, v1::Sample* out);
 void MatrixToProto(const MatrixXd& m, v1::Matrix* out);
 void PointToProto(const Eigen::Vector3d& p, v1::Point3* out);
 void RobotInfoToProto(const Robot& robot, const std::string& description, v1::RobotInfo* out);
+/// The robot's joints (names, types, limits) and, for URDF arms, its links and locked joints.
+void ChainInfoToProto(const Robot& robot, v1::ChainInfo* out);
 
 /// Summary fields from core's result (timings of the server part are filled by the caller).
 void ShootSummaryToProto(const ShootingResult& result, v1::ShootSummary* out);

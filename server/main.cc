@@ -52,8 +52,14 @@ int Run(int argc, char** argv) {
       ->envname("GEODESIC_MAX_NODES");
   app.add_option("--max-samples", limits.max_samples, "Cap on samples of one trajectory")
       ->envname("GEODESIC_MAX_SAMPLES");
-  app.add_option("--max-dof", limits.max_dof, "Cap on joints of a planar chain")
+  app.add_option("--max-dof", limits.max_dof, "Cap on joints of a planar or URDF chain")
       ->envname("GEODESIC_MAX_DOF");
+  app.add_option("--max-urdf-bytes", limits.max_urdf_bytes,
+                 "Cap on the URDF text of a request, bytes (also mind --max-request-bytes)")
+      ->envname("GEODESIC_MAX_URDF_BYTES");
+  app.add_option("--max-urdf-links", limits.max_urdf_links,
+                 "Cap on the links of a request's URDF (checked before parsing)")
+      ->envname("GEODESIC_MAX_URDF_LINKS");
   app.add_option("--max-vias", limits.max_vias, "Cap on via points of a two-point request")
       ->envname("GEODESIC_MAX_VIAS");
   app.add_option("--batch-size", limits.default_batch_size,

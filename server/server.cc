@@ -28,6 +28,12 @@ Status ServiceLimits::Validate() const {
     return InvalidArgumentError(
         "max_dof", fmt::format("must be in [1, {}], got {}", PlanarArm::kMaxJoints, max_dof));
   }
+  if (max_urdf_bytes < 1) return InvalidArgumentError("max_urdf_bytes", "must be >= 1");
+  // urdfdom recurses once per tree level (~75 bytes of stack each) and parses 1e5 links in
+  // seconds: 1e4 is the most a handler thread should take.
+  if (max_urdf_links < 1 || max_urdf_links > 10'000) {
+    return InvalidArgumentError("max_urdf_links", "must be in [1, 10000]");
+  }
   if (max_vias < 0) return InvalidArgumentError("max_vias", "must be >= 0");
   if (max_batch_size < 1) return InvalidArgumentError("max_batch_size", "must be >= 1");
   if (default_batch_size < 1 || default_batch_size > max_batch_size) {

@@ -25,12 +25,6 @@ constexpr std::string_view kSolveTwoPoint = "SolveTwoPoint";
 constexpr std::string_view kEvaluateMetric = "EvaluateMetric";
 constexpr std::string_view kListRobots = "ListRobots";
 
-grpc::Status UnimplementedUrdf() {
-  return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
-                      "robot.urdf: URDF robots are reserved in geodesic.v1 but not served yet; "
-                      "use robot.builtin_name or robot.planar");
-}
-
 grpc::Status Busy(int cap) {
   return grpc::Status(
       grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -151,8 +145,7 @@ grpc::Status GeodesicServiceImpl::Handle(std::string_view rpc, grpc::ServerConte
     call.log.SetStatus(rpc::GrpcCodeName(status.error_code()), status.error_message());
     return status;
   };
-  if (robot.has_urdf()) return finish(UnimplementedUrdf());
-  StatusOr<Model> model = ModelFromProto(robot, metric, limits_);
+  StatusOr<Model> model = ModelFromProto(robot, metric, limits_, &urdf_cache_);
   if (!model.ok()) return finish(ToGrpcStatus(model.status()));
   call.model = std::move(*model);
   call.log.Set("robot", call.model.robot_label);
@@ -199,6 +192,7 @@ grpc::Status GeodesicServiceImpl::Shoot(grpc::ServerContext* context,
     if (!WriteSampleBatches(result.samples, batch, writer)) return ClientGone();
     v1::ShootResponse response;
     ShootSummaryToProto(result, response.mutable_summary());
+    ChainInfoToProto(*call.model.robot, response.mutable_summary()->mutable_chain());
     response.mutable_summary()->set_server_seconds(call.log.ElapsedSeconds());
     // The last message goes out together with the OK status (one transport operation).
     writer->WriteLast(response, grpc::WriteOptions());
@@ -248,6 +242,7 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
     v1::SolveTwoPointResponse response;
     v1::TwoPointSummary* summary = response.mutable_summary();
     TwoPointSummaryToProto(*result, summary);
+    ChainInfoToProto(*call.model.robot, summary->mutable_chain());
     summary->mutable_timings()->set_server_seconds(call.log.ElapsedSeconds());
     writer->WriteLast(response, grpc::WriteOptions());
     return grpc::Status::OK;

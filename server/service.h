@@ -10,6 +10,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "geodesic/urdf_cache.h"
 #include "geodesic/v1/geodesic.grpc.pb.h"
 #include "service_limits.h"
 
@@ -58,6 +59,8 @@ class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Servic
                            Run&& run);
 
   ServiceLimits limits_;
+  /// Parsed URDF robots of recent requests (a planner sends the same URDF every time).
+  UrdfCache urdf_cache_{32, 64u << 20};
   std::atomic<int> in_flight_{0};
   std::atomic<long> served_{0};
 };

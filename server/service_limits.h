@@ -10,11 +10,13 @@
 namespace geodesic::server {
 
 struct ServiceLimits {
-  int max_nodes = 10'000;        ///< N of a two-point request (core allows up to 100 000)
-  long max_samples = 100'000;    ///< samples of one trajectory (core allows up to 1 000 000)
-  int max_dof = 64;              ///< joints of a planar chain
-  int max_vias = 1'000;          ///< via points of a two-point request
-  int default_batch_size = 256;  ///< samples per streamed message when the request says 0
+  int max_nodes = 10'000;          ///< N of a two-point request (core allows up to 100 000)
+  long max_samples = 100'000;      ///< samples of one trajectory (core allows up to 1 000 000)
+  int max_dof = 64;                ///< joints of a planar chain or URDF chain
+  long max_urdf_bytes = 2L << 20;  ///< URDF text of a request
+  int max_urdf_links = 1'000;      ///< links of a request's URDF
+  int max_vias = 1'000;            ///< via points of a two-point request
+  int default_batch_size = 256;    ///< samples per streamed message when the request says 0
   int max_batch_size = 4'096;
   int max_concurrent_solves =
       4;  ///< in-flight Shoot + SolveTwoPoint calls; more: RESOURCE_EXHAUSTED

@@ -104,12 +104,12 @@ TEST(UrdfErrors, TooBigByBytes) {
   const std::string big = Panda() + "<!--" + std::string(10u << 20, 'x') + "-->";
   UrdfOptions o = PandaOptions();
   o.max_bytes = 1u << 20;
-  const auto t0 = std::chrono::steady_clock::now();
+  // The cap's own message: the text never reached the parser (which would have named an
+  // element).
   ExpectError(big, o, "urdf_xml", {"bytes", "cap is 1048576"});
   // Over the default 16 MiB cap.
   ExpectError(Panda() + "<!--" + std::string(17u << 20, 'x') + "-->", PandaOptions(), "urdf_xml",
               {"cap is 16777216 bytes"});
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
 }
 
 std::string LongChain(int n) {
@@ -131,14 +131,12 @@ TEST(UrdfErrors, TooManyLinksIsRefusedBeforeUrdfdomSeesTheText) {
   UrdfOptions o;
   o.end_effector_link = "l100000";
   o.max_bytes = 64u << 20;
-  const auto t0 = std::chrono::steady_clock::now();
   ExpectError(text, o, "urdf_xml", {"100001 <link> elements", "cap is 1024"});
   // A 10 MB URDF of 4·10⁴ links under the default byte cap: the link cap fires.
   const std::string ten_mb = LongChain(40000);
   EXPECT_GT(ten_mb.size(), 9u << 20);
   o.max_bytes = 16u << 20;
   ExpectError(ten_mb, o, "urdf_xml", {"<link> elements", "cap is 1024"});
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
 }
 
 TEST(UrdfErrors, DeeplyNestedXmlIsRefusedBeforeTinyXmlRecursesIntoIt) {

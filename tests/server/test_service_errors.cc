@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "geodesic/spatial_arm.h"
 #include "server_test_util.h"
 
 namespace geodesic::server::testing {
@@ -26,6 +27,9 @@ struct ErrorCase {
   std::string field;        // expected field violation; empty: none expected
   std::string description;  // substring of the violation's description; may be empty
 };
+
+// gtest prints a parameter with this (instead of its bytes).
+void PrintTo(const ErrorCase& c, std::ostream* os) { *os << c.name; }
 
 ErrorCase Shoot(std::string name, std::function<void(v1::ShootRequest*)> edit,
                 grpc::StatusCode code, std::string field, std::string description = "") {
@@ -46,6 +50,26 @@ ErrorCase Evaluate(std::string name, std::function<void(v1::EvaluateMetricReques
 using grpc::StatusCode;
 constexpr StatusCode kInvalid = StatusCode::INVALID_ARGUMENT;
 
+std::string PandaUrdf() { return std::string(BuiltinSpatialArmUrdf("panda")); }
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+void SetUrdf(v1::ShootRequest* r, const std::string& xml, const std::string& ee) {
+  r->clear_q0();
+  r->clear_qd0();
+  for (int i = 0; i < 7; ++i) {
+    r->add_q0(0.1);
+    r->add_qd0(0.1);
+  }
+  r->mutable_robot()->mutable_urdf()->set_urdf_xml(xml);
+  r->mutable_robot()->mutable_urdf()->set_end_effector_link(ee);
+}
+
 ServiceLimits TestLimits() {
   ServiceLimits limits;
   limits.max_nodes = 500;
@@ -61,11 +85,61 @@ std::vector<ErrorCase> Cases() {
       Shoot(
           "NoRobot", [](auto* r) { r->clear_robot(); }, kInvalid, "robot", "is required"),
       Shoot(
-          "UnknownBuiltin", [](auto* r) { r->mutable_robot()->set_builtin_name("ur5"); }, kInvalid,
-          "robot.builtin_name", "planar2r"),
+          "UnknownBuiltin", [](auto* r) { r->mutable_robot()->set_builtin_name("ur10"); }, kInvalid,
+          "robot.builtin_name", "planar2r, planar3r, ur5e, ur5, panda, iiwa14"),
       Shoot(
-          "UrdfNotYet", [](auto* r) { r->mutable_robot()->mutable_urdf()->set_urdf_xml("<r/>"); },
-          StatusCode::UNIMPLEMENTED, ""),
+          "UrdfUnparsable", [](auto* r) { SetUrdf(r, "<robot name='x'><link", "a"); }, kInvalid,
+          "robot.urdf.urdf_xml"),
+      Shoot(
+          "UrdfNoEndEffector", [](auto* r) { SetUrdf(r, PandaUrdf(), ""); }, kInvalid,
+          "robot.urdf.end_effector_link", "required"),
+      Shoot(
+          "UrdfUnknownEndEffector", [](auto* r) { SetUrdf(r, PandaUrdf(), "no_such_link"); },
+          kInvalid, "robot.urdf.end_effector_link", "no_such_link"),
+      Shoot(
+          "UrdfUnknownBase",
+          [](auto* r) {
+            SetUrdf(r, PandaUrdf(), "panda_hand_tcp");
+            r->mutable_robot()->mutable_urdf()->set_base_link("nowhere");
+          },
+          kInvalid, "robot.urdf.base_link", "nowhere"),
+      Shoot(
+          "UrdfFloatingJointOnChain",
+          [](auto* r) {
+            SetUrdf(r,
+                    Replace(PandaUrdf(), R"(name="panda_joint4" type="revolute")",
+                            R"(name="panda_joint4" type="floating")"),
+                    "panda_hand_tcp");
+          },
+          kInvalid, "robot.urdf.urdf_xml", "panda_joint4"),
+      Shoot(
+          "UrdfNegativeMass",
+          [](auto* r) {
+            SetUrdf(
+                r,
+                Replace(PandaUrdf(), R"(<mass value="4.970684"/>)", R"(<mass value="-4.970684"/>)"),
+                "panda_hand_tcp");
+          },
+          kInvalid, "robot.urdf.urdf_xml", "mass"),
+      Shoot(
+          "UrdfOverByteCap",
+          [](auto* r) {
+            SetUrdf(r, PandaUrdf() + "<!--" + std::string(3u << 20, 'x') + "-->", "panda_hand_tcp");
+          },
+          kInvalid, "robot.urdf.urdf_xml", "cap"),
+      Shoot(
+          "UrdfOverLinkCap",
+          [](auto* r) {
+            std::string text = "<robot name='long'><link name='l0'/>";
+            for (int i = 1; i <= 20000; ++i) {
+              text += "<link name='l" + std::to_string(i) + "'/><joint name='j" +
+                      std::to_string(i) + "' type='continuous'><parent link='l" +
+                      std::to_string(i - 1) + "'/><child link='l" + std::to_string(i) +
+                      "'/></joint>";
+            }
+            SetUrdf(r, text + "</robot>", "l20000");
+          },
+          kInvalid, "robot.urdf.urdf_xml", "cap"),
       Shoot(
           "MetricUnspecified", [](auto* r) { r->clear_metric(); }, kInvalid, "metric.kind",
           "is required"),
@@ -88,6 +162,23 @@ std::vector<ErrorCase> Cases() {
             r->mutable_metric()->set_d(0);
           },
           kInvalid, "metric"),
+      Shoot(
+          "PoseRhoZero",
+          [](auto* r) {
+            r->mutable_metric()->set_kind(v1::METRIC_KIND_POSE);
+            r->mutable_metric()->set_rho(0);
+          },
+          kInvalid, "metric.rho"),
+      Shoot(
+          "ArmatureWrongSize", [](auto* r) { r->mutable_metric()->add_armature(0.1); }, kInvalid,
+          "metric.armature", "expected 2"),
+      Shoot(
+          "ArmatureNegative",
+          [](auto* r) {
+            r->mutable_metric()->add_armature(0.1);
+            r->mutable_metric()->add_armature(-0.1);
+          },
+          kInvalid, "metric.armature[1]"),
       Shoot(
           "Q0NaN", [](auto* r) { r->set_q0(1, kNaN); }, kInvalid, "q0[1]", "is NaN"),
       Shoot(

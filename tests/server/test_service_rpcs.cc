@@ -306,23 +306,45 @@ TEST(EvaluateMetricRpc, SingularMetricIsReportedNotAnError) {
   EXPECT_EQ(response.g().data_size(), 9);
 }
 
-TEST(ListRobotsRpc, ListsThePaperArms) {
+TEST(ListRobotsRpc, ListsThePaperArmsAndTheRealArms) {
   TestServer ts;
   grpc::ClientContext context;
   v1::ListRobotsResponse response;
   ASSERT_TRUE(ts.stub->ListRobots(&context, v1::ListRobotsRequest(), &response).ok());
-  ASSERT_EQ(response.robots_size(), 2);
-  EXPECT_EQ(response.robots(0).name(), "planar2r");
-  EXPECT_EQ(response.robots(0).dof(), 2);
-  EXPECT_EQ(response.robots(1).name(), "planar3r");
-  EXPECT_EQ(response.robots(1).dof(), 3);
-  for (const auto& robot : response.robots()) {
+  ASSERT_EQ(response.robots_size(), 6);
+  const std::vector<std::pair<std::string, int>> expected = {
+      {"planar2r", 2}, {"planar3r", 3}, {"ur5e", 6}, {"ur5", 6}, {"panda", 7}, {"iiwa14", 7}};
+  for (int i = 0; i < 6; ++i) {
+    const v1::RobotInfo& robot = response.robots(i);
+    EXPECT_EQ(robot.name(), expected[static_cast<size_t>(i)].first);
+    EXPECT_EQ(robot.dof(), expected[static_cast<size_t>(i)].second);
+    EXPECT_FALSE(robot.description().empty());
+    ASSERT_EQ(robot.chain().joints_size(), robot.dof());
+    EXPECT_EQ(robot.chain().robot(), robot.name());
+  }
+  for (int i = 0; i < 2; ++i) {
+    const v1::RobotInfo& robot = response.robots(i);
     ASSERT_EQ(robot.planar().link_lengths_size(), robot.dof());
     ASSERT_EQ(robot.planar().tip_masses_size(), robot.dof());
     for (double l : robot.planar().link_lengths()) EXPECT_EQ(l, 1.0);
     for (double m : robot.planar().tip_masses()) EXPECT_EQ(m, 1.0);
     EXPECT_FALSE(robot.planar().has_limits());
+    for (const v1::Joint& j : robot.chain().joints()) {
+      EXPECT_EQ(j.type(), v1::JOINT_TYPE_CONTINUOUS);
+      EXPECT_TRUE(std::isinf(j.lower()) && std::isinf(j.upper()));
+    }
   }
+  // The Panda as its URDF gives it: joint names, limits, velocity limits, end effector.
+  const v1::RobotInfo& panda = response.robots(4);
+  EXPECT_EQ(panda.chain().end_effector_link(), "panda_hand_tcp");
+  EXPECT_EQ(panda.chain().base_link(), "panda_link0");
+  EXPECT_EQ(panda.chain().joints(0).name(), "panda_joint1");
+  EXPECT_EQ(panda.chain().joints(0).type(), v1::JOINT_TYPE_REVOLUTE);
+  EXPECT_DOUBLE_EQ(panda.chain().joints(0).lower(), -2.8973);
+  EXPECT_DOUBLE_EQ(panda.chain().joints(0).upper(), 2.8973);
+  EXPECT_DOUBLE_EQ(panda.chain().joints(0).max_velocity(), 2.175);
+  EXPECT_EQ(response.robots(2).chain().end_effector_link(), "tool0");
+  EXPECT_EQ(response.robots(5).chain().end_effector_link(), "iiwa_link_ee");
 }
 
 // A custom planar chain given by parameters behaves as the same arm built in core.

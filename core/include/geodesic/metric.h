@@ -66,6 +66,17 @@ class Metric {
   /// The robot this metric is induced by, or nullptr (verification manifolds). Solvers use it
   /// to report end-effector positions along their answers.
   virtual const Robot* robot() const { return nullptr; }
+
+  /// Optional fast path of the geodesic equation: fills g(q) (n×n) and r (n) with g·a = r for the
+  /// geodesic acceleration a = −Γ(q)(q̇, q̇), i.e. r = −(Σ_j ∂_j g q̇_j) q̇ + ½[q̇ᵀ ∂_m g q̇]_m, by
+  /// an algorithm that needs no ∂g (e.g. recursive dynamics). Returns false when the metric has
+  /// none (the default); GeodesicAcceleration() then evaluates ∂g. Same thread-safety and input
+  /// contract as Evaluate().
+  virtual bool GeodesicForce(const VectorRef& q, const VectorRef& qd, MatrixXd* g,
+                             VectorXd* r) const {
+    (void)q, (void)qd, (void)g, (void)r;
+    return false;
+  }
 };
 
 using MetricPtr = std::shared_ptr<const Metric>;

@@ -79,6 +79,13 @@ class Robot {
                               MetricEval* out) const = 0;
   /// Highest derivative order WeightedMetric() fills exactly.
   virtual int max_metric_order() const { return 2; }
+  /// Metric::GeodesicForce() for the family with weights w; false when the robot has no faster
+  /// way than ∂g (the default).
+  virtual bool GeodesicForce(const VectorRef& q, const VectorRef& qd, const MetricWeights& w,
+                             MatrixXd* g, VectorXd* r) const {
+    (void)q, (void)qd, (void)w, (void)g, (void)r;
+    return false;
+  }
 };
 
 using RobotPtr = std::shared_ptr<const Robot>;

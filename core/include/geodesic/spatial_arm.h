@@ -126,8 +126,9 @@ class SpatialArm final : public Robot {
   /// geodesic acceleration a = −Γ(q)(q̇, q̇) solves g a = r. For the kinetic term r = −C(q,q̇)q̇
   /// (RNEA with zero gravity and zero acceleration); for J_vᵀJ_v r = −J_vᵀ(J̇_v q̇); for J_ωᵀJ_ω
   /// r = −J_ωᵀ(J̇_ω q̇). q, qd: dof() entries. g and r are resized to n × n and n.
-  void GeodesicForce(const VectorRef& q, const VectorRef& qd, const MetricWeights& w,
-                     Eigen::MatrixXd* g, Eigen::VectorXd* r) const;
+  /// Always true.
+  bool GeodesicForce(const VectorRef& q, const VectorRef& qd, const MetricWeights& w,
+                     Eigen::MatrixXd* g, Eigen::VectorXd* r) const override;
 
   /// Per chain body (the body moved by joint i, with everything fixed to it): its mass (kg),
   /// centre of mass and rotational inertia about the centre of mass, both in the frame of the

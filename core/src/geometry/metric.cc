@@ -131,16 +131,24 @@ StatusOr<std::vector<MatrixXd>> ChristoffelSymbols(const Metric& metric, const V
 bool GeodesicAcceleration(const Metric& metric, const VectorRef& q, const VectorRef& qd,
                           GeometryWorkspace* ws, VectorXd* acc, double* rcond) {
   const int n = metric.dim();
-  ws->eval.Resize(n, 1);
-  metric.Evaluate(q, 1, &ws->eval);
+  if (ws->tmp.size() != n) ws->tmp.resize(n);
   ++ws->metric_evaluations;
+  const bool fast = metric.GeodesicForce(q, qd, &ws->eval.g, &ws->tmp);
+  if (!fast) {
+    ws->eval.Resize(n, 1);
+    metric.Evaluate(q, 1, &ws->eval);
+  }
   ws->llt.compute(ws->eval.g);
   const double rc = ws->llt.info() == Eigen::Success ? CholeskyRcond(ws->llt) : 0.0;
   if (rcond != nullptr) *rcond = rc;
   if (!(rc > 0.0) || !std::isfinite(rc)) return false;
+  if (fast) {
+    if (acc->size() != n) acc->resize(n);
+    *acc = ws->llt.solve(ws->tmp);
+    return acc->allFinite();
+  }
 
   // rhs_i = −Σ_m (∂_m g q̇)_i q̇_m + ½ q̇ᵀ ∂_i g q̇, accumulated in one pass over each ∂_m g.
-  if (ws->tmp.size() != n) ws->tmp.resize(n);
   double* rhs = ws->tmp.data();
   for (int i = 0; i < n; ++i) rhs[i] = 0.0;
   for (int m = 0; m < n; ++m) {

@@ -54,6 +54,16 @@ class RobotMetric final : public Metric {
     }
   }
 
+  bool GeodesicForce(const VectorRef& q, const VectorRef& qd, MatrixXd* g,
+                     VectorXd* r) const override {
+    if (!robot_->GeodesicForce(q, qd, weights_, g, r)) return false;
+    // The armature is constant: it adds to g, not to r.
+    if (spec_.armature.size() > 0 && weights_.kinetic != 0.0) {
+      g->diagonal() += weights_.kinetic * spec_.armature;
+    }
+    return true;
+  }
+
   std::optional<std::string> StructuralRankDeficiency() const override {
     if (weights_.kinetic > 0.0) return std::nullopt;
     const int rank = robot_->task_dim() + (weights_.rotation > 0.0 ? robot_->rotation_dim() : 0);

@@ -505,7 +505,7 @@ void SpatialArm::WeightedMetric(const VectorRef& q, const MetricWeights& w, int 
   }
 }
 
-void SpatialArm::GeodesicForce(const VectorRef& q, const VectorRef& qd, const MetricWeights& w,
+bool SpatialArm::GeodesicForce(const VectorRef& q, const VectorRef& qd, const MetricWeights& w,
                                Eigen::MatrixXd* g, Eigen::VectorXd* r) const {
   const int n = dof();
   const bool need_m = w.kinetic != 0.0, need_v = w.arc_length != 0.0, need_w = w.rotation != 0.0;
@@ -571,6 +571,7 @@ void SpatialArm::GeodesicForce(const VectorRef& q, const VectorRef& qd, const Me
     r->noalias() -= c * (ws.jw.leftCols(n).transpose() * bias);
   }
   MirrorUpper(n, g);
+  return true;
 }
 
 }  // namespace geodesic
