@@ -1,0 +1,231 @@
+#pragma once
+// Time-optimal path parameterization: the fastest time law s(t) along a fixed geometric path
+// q(s), s ∈ [0, 1], within per-joint velocity, acceleration and (optionally) jerk limits.
+//
+// Method: reachability analysis on a grid in s (TOPP-RA: H. Pham and Q.-C. Pham, "A New Approach
+// to Time-Optimal Path Parameterization Based on Reachability Analysis", IEEE T-RO 34(3), 2018):
+// a backward pass computes the controllable sets of ṡ², a forward greedy pass picks the largest
+// admissible path acceleration at each stage. With box limits each stage is a linear program in
+// two variables (u = s̈, x = ṡ²), solved here in closed form, without an LP solver. Constraints
+// use the paper's first-order *interpolation* discretization; see TimeOptimalOptions for the
+// accuracy this gives. Jerk limits: see TimeOptimalScaling.
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geodesic/metric.h"
+#include "geodesic/status.h"
+#include "geodesic/trajectory.h"
+
+namespace geodesic {
+
+/// A geometric path q(s), s ∈ [0, 1], in joint space (radians for revolute joints), with exact
+/// derivatives q'(s) = dq/ds and q''(s) = d²q/ds² (for a geodesic: q'' = −Γ(q)(q', q')).
+///
+/// Contract: dim() >= 1 is fixed for the object's lifetime; Evaluate() is const and thread-safe
+/// (one path may be scaled and sampled from several threads) and is called only with
+/// s ∈ [0, 1] and non-null outputs already sized dim().
+class GeometricPath {
+ public:
+  virtual ~GeometricPath() = default;
+  virtual int dim() const = 0;
+  /// q, dq = q', ddq = q'' at s ∈ [0, 1]. Any output may be null (not wanted).
+  virtual void Evaluate(double s, VectorXd* q, VectorXd* dq, VectorXd* ddq) const = 0;
+  /// q'''(s), used only for jerk limits. Returns false when the path does not provide it; then
+  /// central differences of q'' are used (step 1e-5 in s: relative error ~1e-10·|q⁽⁵⁾|/|q'''|
+  /// plus rounding ~1e-11·|q''|/|q'''|).
+  virtual bool EvaluateThirdDerivative(double /*s*/, VectorXd* /*dddq*/) const { return false; }
+};
+
+using GeometricPathPtr = std::shared_ptr<const GeometricPath>;
+
+/// Per-joint limits, each a vector of dim() entries (SI units: rad/s, rad/s², rad/s³).
+struct KinematicLimits {
+  VectorXd max_velocity;      ///< v_i > 0, finite; required
+  VectorXd max_acceleration;  ///< a_i > 0, finite; required
+  VectorXd max_jerk;          ///< empty: no jerk limit; else j_i > 0, finite
+
+  bool has_jerk() const { return max_jerk.size() > 0; }
+  /// Checks sizes (n entries each) and values. Fields are named relative to the request's
+  /// time_scaling message: "max_velocity: expected 7 entries, got 6",
+  /// "max_acceleration[2]: must be finite and > 0, got nan", "max_jerk[0]: ...".
+  Status Validate(int n) const;
+};
+
+/// Discretization and boundary conditions.
+///
+/// Accuracy of the interpolation discretization (stated here, shown in
+/// tests/core/test_time_optimal.cc): every constraint holds exactly (to rounding, relative
+/// 1e-12) at every grid point, for both one-sided path accelerations; between grid points the
+/// time law has constant s̈, so ṡ² is linear in s, and a constraint can exceed its limit by at
+/// most Δs²/8 · max|d²f/ds²| (f the constrained quantity, Δs = 1/grid_intervals), i.e. O(Δs²).
+/// The duration converges at first order, T(Δs) − T* = O(Δs) (a piecewise-constant s̈ cannot follow
+/// an active limit whose s̈ varies along s; on straight joint-space lines the limits do not vary
+/// and the error is O(Δs²), from the at most 2 grid intervals containing a switch).
+struct TimeOptimalOptions {
+  int grid_intervals = 1000;  ///< N: intervals of the uniform s-grid, in [2, kMaxGridIntervals]
+  static constexpr int kMaxGridIntervals = 1'000'000;
+  double start_path_speed = 0.0;  ///< ṡ at s = 0, 1/s, finite and >= 0 (0: from rest)
+  double end_path_speed = 0.0;    ///< ṡ at s = 1, 1/s, finite and >= 0 (0: to rest)
+  /// Interior points per piece of the time law at which the result's peaks (and, with jerk
+  /// limits, the verification) are evaluated, besides every piece boundary; in [0, 64].
+  int check_points_per_piece = 3;
+
+  /// Names "grid_intervals" (kInvalidArgument below 2, kResourceExhausted above the cap),
+  /// "start_path_speed", "end_path_speed", "check_points_per_piece".
+  Status Validate() const;
+};
+
+enum class TimeOptimalOutcome {
+  kOptimal,      ///< time-optimal under velocity and acceleration limits (on the grid)
+  kJerkLimited,  ///< within the jerk limits too; slower than the kOptimal answer by jerk_slowdown
+  kInfeasibleStartSpeed,  ///< start_path_speed is above what the limits allow at s = 0 (or
+                          ///< too fast to slow down in time for the path ahead)
+  kInfeasibleEndSpeed,    ///< end_path_speed is above what the limits allow at s = 1, or
+                          ///< cannot be reached from start_path_speed
+  kNotControllable,       ///< no path speed at s = 0 leads to the end at end_path_speed (the limits
+                          ///< force the speed below it too close to the end)
+  kJerkLimitNotMet,       ///< jerk limits with non-zero boundary speeds: no trajectory within all
+                          ///< limits was found (see message); never returned for rest-to-rest
+};
+const char* TimeOptimalOutcomeName(TimeOptimalOutcome outcome);
+
+enum class ConstraintKind { kNone, kVelocity, kAcceleration, kJerk };
+const char* ConstraintKindName(ConstraintKind kind);
+
+/// The limit that binds on one grid interval [s_k, s_{k+1}]: the joint and kind whose ratio
+/// |value|/limit is largest there, if that ratio is >= 1 − kActiveTolerance; else kNone.
+struct ActiveConstraint {
+  static constexpr double kActiveTolerance = 1e-6;
+  ConstraintKind kind = ConstraintKind::kNone;
+  int joint = -1;      ///< 0-based; -1 for kNone
+  double ratio = 0.0;  ///< largest |value|/limit on the interval (any kind)
+};
+
+/// Largest |q̇_i|/v_i, |q̈_i|/a_i and |q⃛_i|/j_i over the dense resampling (every piece boundary,
+/// both one-sided values, and check_points_per_piece interior points of every piece).
+struct PeakRatios {
+  double velocity = std::numeric_limits<double>::quiet_NaN();
+  double acceleration = std::numeric_limits<double>::quiet_NaN();
+  /// NaN without jerk limits (the velocity/acceleration optimum has jumps in s̈, hence in q̈).
+  double jerk = std::numeric_limits<double>::quiet_NaN();
+  int velocity_joint = -1, acceleration_joint = -1, jerk_joint = -1;
+  long points = 0;  ///< number of points evaluated
+};
+
+/// The path parameter and the joint state at one time.
+struct TimeOptimalSample {
+  double t = 0.0;     ///< s
+  double s = 0.0;     ///< ∈ [0, 1], nondecreasing in t
+  double sd = 0.0;    ///< ṡ, 1/s
+  double sdd = 0.0;   ///< s̈, 1/s² (right-sided at piece boundaries; left-sided at t = T)
+  double sddd = 0.0;  ///< s⃛, 1/s³ (0 within the pieces of a velocity/acceleration optimum)
+  VectorXd q;         ///< q(s)
+  VectorXd qd;        ///< q̇ = q' ṡ
+  VectorXd qdd;       ///< q̈ = q'' ṡ² + q' s̈
+  VectorXd qddd;  ///< q⃛ = q''' ṡ³ + 3 q'' ṡ s̈ + q' s⃛; only for jerk-limited results, else empty
+};
+
+/// s(t) as consecutive pieces, each a cubic with constant s⃛ (0 for the velocity/acceleration
+/// optimum: constant s̈ per grid interval). Times in seconds, t ∈ [0, duration()].
+struct PathTimeLaw {
+  struct Piece {
+    double t0 = 0.0;                         ///< start time
+    double s0 = 0.0, sd0 = 0.0, sdd0 = 0.0;  ///< s, ṡ, s̈ at t0
+    double sddd = 0.0;                       ///< s⃛ on the piece
+  };
+  std::vector<Piece> pieces;  ///< by increasing t0; pieces[0].t0 = 0
+  double end_time = 0.0;      ///< = duration
+
+  struct State {
+    double s = 0.0, sd = 0.0, sdd = 0.0, sddd = 0.0;
+  };
+  double duration() const { return end_time; }
+  /// State at t, clamped to [0, end_time]; s is clamped to [0, 1]. At a piece boundary the
+  /// later piece is used, at end_time the last one. Empty law: s = 1 and zero rates.
+  State Evaluate(double t) const;
+};
+
+/// The result of TimeOptimalScaling. Without a trajectory (an infeasible outcome) duration is NaN,
+/// the time law is empty and sampling returns kFailedPrecondition.
+struct TimeOptimalTrajectory {
+  TimeOptimalOutcome outcome = TimeOptimalOutcome::kOptimal;
+  std::string message;  ///< what happened, with numbers (always set)
+
+  bool has_trajectory() const {
+    return outcome == TimeOptimalOutcome::kOptimal || outcome == TimeOptimalOutcome::kJerkLimited;
+  }
+
+  /// Duration of the delivered trajectory, s. 0 for a zero-length path (q' = 0 at every grid
+  /// point). NaN without a trajectory.
+  double duration = std::numeric_limits<double>::quiet_NaN();
+  /// Duration of the velocity/acceleration optimum on the same grid (= duration unless jerk
+  /// limited). NaN when that problem is infeasible.
+  double optimal_duration = std::numeric_limits<double>::quiet_NaN();
+  /// duration / optimal_duration: 1 without jerk limits (and for a zero-length path), > 1 with.
+  double jerk_slowdown = std::numeric_limits<double>::quiet_NaN();
+
+  /// The s-grid s_k = k/N (N + 1 entries) and, on it, the velocity/acceleration optimum: ṡ at s_k
+  /// (N + 1 entries, 1/s) and its constant s̈ on [s_k, s_{k+1}] (N entries, 1/s²). For jerk-limited
+  /// results these describe the unfiltered optimum; the delivered trajectory is time_law.
+  std::vector<double> grid;
+  std::vector<double> path_speed;
+  std::vector<double> path_acceleration;
+  /// Per grid interval (N entries), measured on the delivered trajectory.
+  std::vector<ActiveConstraint> active;
+  PeakRatios peaks;  ///< of the delivered trajectory
+
+  /// Jerk limits only: the moving-average window τ (s) of the path acceleration (0 otherwise),
+  /// the refinement iterations used, and the final uniform time stretch λ >= 1 (1 otherwise).
+  double filter_window = 0.0;
+  int jerk_iterations = 0;
+  double time_stretch = 1.0;
+
+  PathTimeLaw time_law;   ///< the delivered s(t)
+  GeometricPathPtr path;  ///< the path it runs along (shared, for sampling)
+
+  /// The state at time t ∈ [0, duration] (seconds). Errors: kFailedPrecondition ("t") without a
+  /// trajectory; kInvalidArgument ("t") for a non-finite t; kOutOfRange ("t") outside
+  /// [0, duration] by more than 1e-12·max(1, duration) (closer values are clamped).
+  StatusOr<TimeOptimalSample> SampleAt(double t) const;
+  /// The states at the given times (any order); errors as SampleAt, naming "times[i]".
+  StatusOr<std::vector<TimeOptimalSample>> SampleAt(const std::vector<double>& times) const;
+  /// The states at the times of a sampling plan over [0, duration] (Sampling::Validate's errors,
+  /// under "sampling"). A zero duration gives the single end state.
+  StatusOr<std::vector<TimeOptimalSample>> Sample(const Sampling& sampling) const;
+};
+
+/// Computes the fastest time law along `path` within `limits` (time-optimal on the s-grid for
+/// velocity and acceleration limits; see TimeOptimalOptions for the discretization error).
+///
+/// Jerk limits (limits.max_jerk not empty): the velocity/acceleration optimum's path
+/// acceleration s̈(t) is averaged over a moving window of τ seconds (a FIR filter; Biagiotti &
+/// Melchiorri, "FIR filters for online trajectory planning with time- and frequency-domain
+/// specifications", Control Eng. Practice 20(12), 2012). The averaged s(t) is C² with
+/// s⃛ = (s̈(t + τ/2) − s̈(t − τ/2))/τ bounded; on a straight joint-space line it is exactly the
+/// time-optimal 7-segment jerk-limited profile when the acceleration phase lasts at least τ.
+/// τ is set so the worst jerk meets its limit; where averaging along a curved path pushes
+/// velocity, acceleration or the curvature part of the jerk over a limit, the limits of the
+/// underlying optimum are tightened locally and the whole is recomputed (at most 30 times).
+/// Rest-to-rest trajectories then get a final uniform time stretch λ (exact: q̇, q̈, q⃛ scale by
+/// 1/λ, 1/λ², 1/λ³) that brings every checked point within the limits. With non-zero boundary
+/// speeds the trajectory begins and ends by coasting (s̈ = 0) for τ/2, and no stretch is
+/// possible (it would change the boundary speeds): kJerkLimitNotMet if the iteration does not
+/// end within the limits. Jerk-limited trajectories start and end with s̈ = 0.
+///
+/// Errors (Status): kInvalidArgument for a null path ("path"), dim() < 1 ("path"), and the
+/// fields of KinematicLimits::Validate and TimeOptimalOptions::Validate; kFailedPrecondition
+/// ("path") when the path returns a non-finite derivative. Infeasible boundary speeds are not
+/// errors: they are outcomes, with no trajectory.
+///
+/// Cost: O(N·n) (plus, with jerk limits, a few passes of path evaluations at ~2N·
+/// (check_points_per_piece + 1) points per iteration). Thread-safe; no shared state.
+StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
+                                                   const KinematicLimits& limits,
+                                                   const TimeOptimalOptions& options);
+
+}  // namespace geodesic

@@ -1,0 +1,338 @@
+// TimeOptimalScaling: validation, the velocity/acceleration optimum (reachability.h), the jerk
+// refinement (jerk_filter.h), the dense check (check.h), and sampling of the result.
+
+#include "geodesic/time_optimal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "../format_internal.h"
+#include "check.h"
+#include "jerk_filter.h"
+#include "path_eval.h"
+#include "reachability.h"
+
+namespace geodesic {
+namespace {
+
+using internal::FormatDouble;
+
+Status ValidateLimit(const VectorXd& v, int n, const std::string& field) {
+  if (v.size() != n) {
+    return InvalidArgumentError(
+        field, "expected " + std::to_string(n) + " entries, got " + std::to_string(v.size()));
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i]) || !(v[i] > 0.0)) {
+      return InvalidArgumentError(field + "[" + std::to_string(i) + "]",
+                                  "must be finite and > 0, got " + FormatDouble(v[i]));
+    }
+  }
+  return OkStatus();
+}
+
+Status ValidateSpeed(double v, const std::string& field) {
+  if (!std::isfinite(v) || !(v >= 0.0)) {
+    return InvalidArgumentError(field, "must be finite and >= 0 (1/s), got " + FormatDouble(v));
+  }
+  return OkStatus();
+}
+
+// Share of intervals whose active constraint is of `kind`, as "37%".
+std::string Share(const std::vector<ActiveConstraint>& active, ConstraintKind kind) {
+  if (active.empty()) return "0%";
+  const long count = std::count_if(active.begin(), active.end(),
+                                   [kind](const ActiveConstraint& a) { return a.kind == kind; });
+  return FormatDouble(100.0 * static_cast<double>(count) / static_cast<double>(active.size())) +
+         "%";
+}
+
+void SetInfeasible(const internal::VaProfile& va, const internal::PathGrid& grid,
+                   const TimeOptimalOptions& options, TimeOptimalTrajectory* r) {
+  const std::string start = FormatDouble(options.start_path_speed);
+  const std::string end = FormatDouble(options.end_path_speed);
+  switch (va.status) {
+    case internal::VaStatus::kOk:
+      break;
+    case internal::VaStatus::kStartTooFast:
+      r->outcome = TimeOptimalOutcome::kInfeasibleStartSpeed;
+      r->message = "start_path_speed " + start + " 1/s is above the largest admissible " +
+                   FormatDouble(std::sqrt(va.start_max)) +
+                   " 1/s at s = 0 (from which the limits can still be kept along the path)";
+      break;
+    case internal::VaStatus::kStartTooSlow:
+      r->outcome = TimeOptimalOutcome::kInfeasibleEndSpeed;
+      r->message = "end_path_speed " + end + " 1/s cannot be reached from start_path_speed " +
+                   start + " 1/s within the acceleration limits (it needs at least " +
+                   FormatDouble(std::sqrt(va.start_min)) + " 1/s at s = 0)";
+      break;
+    case internal::VaStatus::kEndTooFast:
+      r->outcome = TimeOptimalOutcome::kInfeasibleEndSpeed;
+      r->message = "end_path_speed " + end + " 1/s is above the largest admissible " +
+                   FormatDouble(std::sqrt(grid.speed_cap[grid.intervals])) +
+                   " 1/s at s = 1 (velocity limits), or the acceleration limits exclude it there";
+      break;
+    case internal::VaStatus::kNotControllable:
+      r->outcome = TimeOptimalOutcome::kNotControllable;
+      r->message =
+          "no path speed at s = 0 leads to the end at end_path_speed " + end +
+          " 1/s: the controllable set is empty at s = " + FormatDouble(grid.s(va.failed_stage)) +
+          " (the limits force the speed below it too close to the end)";
+      break;
+  }
+}
+
+}  // namespace
+
+Status KinematicLimits::Validate(int n) const {
+  GEODESIC_RETURN_IF_ERROR(ValidateLimit(max_velocity, n, "max_velocity"));
+  GEODESIC_RETURN_IF_ERROR(ValidateLimit(max_acceleration, n, "max_acceleration"));
+  if (has_jerk()) GEODESIC_RETURN_IF_ERROR(ValidateLimit(max_jerk, n, "max_jerk"));
+  return OkStatus();
+}
+
+Status TimeOptimalOptions::Validate() const {
+  if (grid_intervals < 2) {
+    return InvalidArgumentError("grid_intervals", "must be in [2, " +
+                                                      std::to_string(kMaxGridIntervals) +
+                                                      "], got " + std::to_string(grid_intervals));
+  }
+  if (grid_intervals > kMaxGridIntervals) {
+    return ResourceExhaustedError("grid_intervals",
+                                  "must be <= " + std::to_string(kMaxGridIntervals) + ", got " +
+                                      std::to_string(grid_intervals));
+  }
+  GEODESIC_RETURN_IF_ERROR(ValidateSpeed(start_path_speed, "start_path_speed"));
+  GEODESIC_RETURN_IF_ERROR(ValidateSpeed(end_path_speed, "end_path_speed"));
+  if (check_points_per_piece < 0 || check_points_per_piece > 64) {
+    return InvalidArgumentError(
+        "check_points_per_piece",
+        "must be in [0, 64], got " + std::to_string(check_points_per_piece));
+  }
+  return OkStatus();
+}
+
+const char* TimeOptimalOutcomeName(TimeOptimalOutcome outcome) {
+  switch (outcome) {
+    case TimeOptimalOutcome::kOptimal:
+      return "OPTIMAL";
+    case TimeOptimalOutcome::kJerkLimited:
+      return "JERK_LIMITED";
+    case TimeOptimalOutcome::kInfeasibleStartSpeed:
+      return "INFEASIBLE_START_SPEED";
+    case TimeOptimalOutcome::kInfeasibleEndSpeed:
+      return "INFEASIBLE_END_SPEED";
+    case TimeOptimalOutcome::kNotControllable:
+      return "NOT_CONTROLLABLE";
+    case TimeOptimalOutcome::kJerkLimitNotMet:
+      return "JERK_LIMIT_NOT_MET";
+  }
+  return "UNKNOWN";
+}
+
+const char* ConstraintKindName(ConstraintKind kind) {
+  switch (kind) {
+    case ConstraintKind::kNone:
+      return "none";
+    case ConstraintKind::kVelocity:
+      return "velocity";
+    case ConstraintKind::kAcceleration:
+      return "acceleration";
+    case ConstraintKind::kJerk:
+      return "jerk";
+  }
+  return "unknown";
+}
+
+PathTimeLaw::State PathTimeLaw::Evaluate(double t) const {
+  State st;
+  if (pieces.empty()) {
+    st.s = 1.0;
+    return st;
+  }
+  t = std::clamp(t, 0.0, end_time);
+  const auto it = std::upper_bound(pieces.begin(), pieces.end(), t,
+                                   [](double value, const Piece& p) { return value < p.t0; });
+  const size_t j = it == pieces.begin() ? 0 : static_cast<size_t>(it - pieces.begin()) - 1;
+  const Piece& p = pieces[j];
+  const double tau = t - p.t0;
+  const double s_next = j + 1 < pieces.size() ? pieces[j + 1].s0 : 1.0;
+  st.s = p.s0 + tau * (p.sd0 + tau * (0.5 * p.sdd0 + tau * p.sddd / 6.0));
+  st.s = std::clamp(st.s, std::max(0.0, p.s0), std::min(1.0, std::max(p.s0, s_next)));
+  st.sd = std::max(0.0, p.sd0 + tau * (p.sdd0 + 0.5 * tau * p.sddd));
+  st.sdd = p.sdd0 + tau * p.sddd;
+  st.sddd = p.sddd;
+  return st;
+}
+
+namespace {
+
+Status SampleOne(const TimeOptimalTrajectory& r, double t, const std::string& field,
+                 internal::PathDerivatives* d, TimeOptimalSample* out) {
+  if (!r.has_trajectory()) {
+    return FailedPreconditionError(
+        field, std::string("no trajectory (outcome ") + TimeOptimalOutcomeName(r.outcome) + ")");
+  }
+  if (!std::isfinite(t)) return InvalidArgumentError(field, internal::NonFiniteReason(t));
+  const double tol = 1e-12 * std::max(1.0, r.duration);
+  if (t < -tol || t > r.duration + tol) {
+    return OutOfRangeError(
+        field, "must be in [0, " + FormatDouble(r.duration) + "] s, got " + FormatDouble(t));
+  }
+  const PathTimeLaw::State st = r.time_law.Evaluate(t);
+  out->t = std::clamp(t, 0.0, r.duration);
+  out->s = st.s;
+  out->sd = st.sd;
+  out->sdd = st.sdd;
+  out->sddd = st.sddd;
+  out->q.resize(r.path->dim());
+  d->Evaluate(st.s, &out->q);
+  out->qd = d->dq() * st.sd;
+  out->qdd = d->ddq() * (st.sd * st.sd) + d->dq() * st.sdd;
+  if (r.outcome == TimeOptimalOutcome::kJerkLimited) {
+    d->EvaluateThird(st.s);
+    out->qddd =
+        d->dddq() * (st.sd * st.sd * st.sd) + d->ddq() * (3.0 * st.sd * st.sdd) + d->dq() * st.sddd;
+  } else {
+    out->qddd.resize(0);
+  }
+  if (!out->q.allFinite() || !out->qd.allFinite() || !out->qdd.allFinite() ||
+      !out->qddd.allFinite()) {
+    return FailedPreconditionError("path", "non-finite state at s = " + FormatDouble(st.s));
+  }
+  return OkStatus();
+}
+
+}  // namespace
+
+StatusOr<TimeOptimalSample> TimeOptimalTrajectory::SampleAt(double t) const {
+  if (!path) return FailedPreconditionError("t", "no trajectory");
+  internal::PathDerivatives d(*path);
+  TimeOptimalSample out;
+  GEODESIC_RETURN_IF_ERROR(SampleOne(*this, t, "t", &d, &out));
+  return out;
+}
+
+StatusOr<std::vector<TimeOptimalSample>> TimeOptimalTrajectory::SampleAt(
+    const std::vector<double>& times) const {
+  if (!path) return FailedPreconditionError("times", "no trajectory");
+  internal::PathDerivatives d(*path);
+  std::vector<TimeOptimalSample> out(times.size());
+  for (size_t i = 0; i < times.size(); ++i) {
+    GEODESIC_RETURN_IF_ERROR(
+        SampleOne(*this, times[i], "times[" + std::to_string(i) + "]", &d, &out[i]));
+  }
+  return out;
+}
+
+StatusOr<std::vector<TimeOptimalSample>> TimeOptimalTrajectory::Sample(
+    const Sampling& sampling) const {
+  if (!has_trajectory()) {
+    return FailedPreconditionError(
+        "sampling", std::string("no trajectory (outcome ") + TimeOptimalOutcomeName(outcome) + ")");
+  }
+  if (duration == 0.0) return SampleAt(std::vector<double>{0.0});
+  GEODESIC_RETURN_IF_ERROR(sampling.Validate(duration, "sampling"));
+  return SampleAt(sampling.Times(duration));
+}
+
+StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
+                                                   const KinematicLimits& limits,
+                                                   const TimeOptimalOptions& options) {
+  if (!path) return InvalidArgumentError("path", "is null");
+  const int n = path->dim();
+  if (n < 1) return InvalidArgumentError("path", "dim() must be >= 1, got " + std::to_string(n));
+  GEODESIC_RETURN_IF_ERROR(limits.Validate(n));
+  GEODESIC_RETURN_IF_ERROR(options.Validate());
+
+  const int N = options.grid_intervals;
+  internal::PathGrid grid;
+  GEODESIC_RETURN_IF_ERROR(internal::EvaluateGrid(*path, limits, N, &grid));
+
+  TimeOptimalTrajectory r;
+  r.path = path;
+  r.grid.resize(N + 1);
+  for (int k = 0; k <= N; ++k) r.grid[k] = grid.s(k);
+  const double x_start = options.start_path_speed * options.start_path_speed;
+  const double x_end = options.end_path_speed * options.end_path_speed;
+
+  if (grid.zero_length) {
+    r.outcome = limits.has_jerk() ? TimeOptimalOutcome::kJerkLimited : TimeOptimalOutcome::kOptimal;
+    r.message = "zero-length path (q' = 0 at every grid point): duration 0";
+    r.duration = r.optimal_duration = 0.0;
+    r.jerk_slowdown = 1.0;
+    r.path_speed.assign(N + 1, 0.0);
+    r.path_acceleration.assign(N, 0.0);
+    r.active.assign(N, ActiveConstraint{});
+    r.peaks.velocity = r.peaks.acceleration = 0.0;
+    if (limits.has_jerk()) r.peaks.jerk = 0.0;
+    return r;
+  }
+
+  internal::VaWorkspace ws;
+  internal::VaProfile va;
+  internal::VaRequest request;
+  request.x_start = x_start;
+  request.x_end = x_end;
+  internal::SolveVa(grid, limits, request, &ws, &va);
+  if (va.status != internal::VaStatus::kOk) {
+    SetInfeasible(va, grid, options, &r);
+    return r;
+  }
+  PathTimeLaw va_law;
+  if (!internal::BuildVaTimeLaw(grid, va, &va_law)) {
+    return InternalError("the path speed vanishes on a grid interval");
+  }
+  r.optimal_duration = va_law.end_time;
+  r.path_speed.resize(N + 1);
+  for (int k = 0; k <= N; ++k) r.path_speed[k] = std::sqrt(va.x[k]);
+  r.path_acceleration = va.u;
+
+  internal::CheckReport report;
+  if (!limits.has_jerk()) {
+    internal::CheckSettings settings;
+    settings.interior = options.check_points_per_piece;
+    settings.va_grid = &grid;
+    GEODESIC_RETURN_IF_ERROR(internal::CheckTimeLaw(*path, limits, va_law, N, settings, &report));
+    r.outcome = TimeOptimalOutcome::kOptimal;
+    r.time_law = std::move(va_law);
+    r.duration = r.optimal_duration;
+    r.jerk_slowdown = 1.0;
+    r.peaks = report.peaks;
+    r.active = std::move(report.active);
+    r.message = "time-optimal on " + std::to_string(N) +
+                " grid intervals: " + FormatDouble(r.duration) + " s; active: velocity on " +
+                Share(r.active, ConstraintKind::kVelocity) + ", acceleration on " +
+                Share(r.active, ConstraintKind::kAcceleration) + " of the intervals";
+    return r;
+  }
+
+  internal::JerkResult jerk;
+  GEODESIC_RETURN_IF_ERROR(
+      internal::SolveJerkLimited(*path, limits, options, grid, x_start, x_end, &ws, &jerk));
+  r.filter_window = jerk.tau;
+  r.jerk_iterations = jerk.iterations;
+  r.time_stretch = jerk.stretch;
+  if (!jerk.met) {
+    r.outcome = TimeOptimalOutcome::kJerkLimitNotMet;
+    r.message = "jerk limits not met: " + jerk.message;
+    return r;
+  }
+  r.outcome = TimeOptimalOutcome::kJerkLimited;
+  r.time_law = std::move(jerk.law);
+  r.duration = r.time_law.end_time;
+  r.jerk_slowdown = r.duration / r.optimal_duration;
+  r.peaks = jerk.report.peaks;
+  r.active = std::move(jerk.report.active);
+  r.message = "jerk-limited: " + FormatDouble(r.duration) + " s, " + FormatDouble(r.jerk_slowdown) +
+              "x the velocity/acceleration optimum (" + FormatDouble(r.optimal_duration) +
+              " s); filter window " + FormatDouble(r.filter_window) + " s, " +
+              std::to_string(r.jerk_iterations) + " iterations, time stretch " +
+              FormatDouble(r.time_stretch) + "; active: jerk on " +
+              Share(r.active, ConstraintKind::kJerk) + " of the intervals";
+  return r;
+}
+
+}  // namespace geodesic
