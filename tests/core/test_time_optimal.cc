@@ -177,5 +177,325 @@ INSTANTIATE_TEST_SUITE_P(Cases, TimeOptimalLine, ::testing::Range(0, 4),
                            return std::string(LineSetups()[param.param].name);
                          });
 
+
+TEST(TimeOptimalClosedForm, SingleActiveJointMatchesItsOneDimensionalOptimum) {
+  // Joint 0 moves 1.2 rad on a line; joints 1 and 2 wiggle along curves whose generous limits
+  // never bind. The answer is joint 0's 1-D trapezoid (in s: X = (v0/1.2)², U = a0/1.2).
+  VectorXd d = Vec({1.2, 0.0, 0.0});
+  MatrixXd a = MatrixXd::Zero(3, 2), b = MatrixXd::Zero(3, 2);
+  a(1, 0) = 0.05;
+  b(2, 1) = -0.03;
+  const auto path = std::make_shared<AnalyticPath>(Vec({0.0, 0.4, -0.1}), d, a, b,
+                                                   Vec({std::numbers::pi, 2 * std::numbers::pi}));
+  const KinematicLimits limits = Limits(Vec({0.9, 50.0, 50.0}), Vec({2.5, 50.0, 50.0}));
+  LineCase c{std::pow(0.9 / 1.2, 2), 2.5 / 1.2, 0.0, 0.0};
+  const double exact = LineDuration(c);
+  for (int N : {100, 1000, 10000}) {
+    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(N));
+    ASSERT_THAT(r, IsOk());
+    EXPECT_NEAR(r->duration, LineDurationDiscrete(c, N), 1e-15 * N * exact);
+    EXPECT_LE(r->duration - exact, LineErrorBound(c, N) + 1e-15 * N * exact);
+    for (const ActiveConstraint& act : r->active) {
+      EXPECT_TRUE(act.kind == ConstraintKind::kNone || act.joint == 0)
+          << ConstraintKindName(act.kind) << " of joint " << act.joint;
+    }
+  }
+}
+
+TEST(TimeOptimalClosedForm, StaticJointIsUnconstrainedByItsLimits) {
+  // Joint 1 never moves (q'_1 = q''_1 = 0): its tiny limits must not matter.
+  const auto path = testing::LinePath(Vec({0.0, 0.7, 0.0}), Vec({1.0, 0.0, -0.5}));
+  const auto reference = testing::LinePath(Vec({0.0, 0.0}), Vec({1.0, -0.5}));
+  const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(
+      path, Limits(Vec({1.0, 1e-9, 1.0}), Vec({2.0, 1e-9, 2.0})), Options(500));
+  const StatusOr<TimeOptimalTrajectory> ref =
+      TimeOptimalScaling(reference, Limits(Vec({1.0, 1.0}), Vec({2.0, 2.0})), Options(500));
+  ASSERT_THAT(r, IsOk());
+  ASSERT_THAT(ref, IsOk());
+  EXPECT_DOUBLE_EQ(r->duration, ref->duration);
+}
+
+TEST(TimeOptimal, ZeroLengthPathTakesNoTime) {
+  const auto path = testing::LinePath(Vec({0.3, -0.2}), Vec({0.0, 0.0}));
+  for (bool jerk : {false, true}) {
+    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(
+        path,
+        Limits(Vec({1.0, 1.0}), Vec({1.0, 1.0}), jerk ? Vec({1.0, 1.0}) : VectorXd()),
+        Options(100));
+    ASSERT_THAT(r, IsOk());
+    EXPECT_TRUE(r->has_trajectory());
+    EXPECT_EQ(r->duration, 0.0);
+    EXPECT_EQ(r->jerk_slowdown, 1.0);
+    const StatusOr<TimeOptimalSample> sample = r->SampleAt(0.0);
+    ASSERT_THAT(sample, IsOk());
+    EXPECT_EQ(sample->s, 1.0);
+    EXPECT_EQ(sample->qd.norm(), 0.0);
+    EXPECT_TRUE(sample->q.isApprox(Vec({0.3, -0.2})));
+    const StatusOr<std::vector<TimeOptimalSample>> all = r->Sample(Sampling::Count(5));
+    ASSERT_THAT(all, IsOk());
+    EXPECT_EQ(all->size(), 1u);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Limits on a dense resampling.
+//
+// Stated accuracy: every limit holds to rounding at every grid point, for both one-sided path
+// accelerations. Between grid points ṡ² = x is linear and s̈ = u constant, so a limited quantity
+// f(s) with |f| <= lim at both ends of an interval stays within lim + Δs²/8·max|f''| (the error
+// of linear interpolation). For acceleration f = q'u + q''x, f'' = 5q'''u + q''''x; for the
+// squared velocity g = q'²x, g'' = 2(q''² + q'q''')x + 8q'q''u. The test computes these bounds
+// from the path's exact higher derivatives.
+struct InteriorBounds {
+  VectorXd acceleration;  ///< allowed |q̈_i| − a_i
+  VectorXd velocity_sq;   ///< allowed q̇_i² − v_i²
+};
+
+InteriorBounds BoundsBetweenGridPoints(const AnalyticPath& path, const TimeOptimalTrajectory& r) {
+  const int n = path.dim();
+  VectorXd max1 = VectorXd::Zero(n), max2 = VectorXd::Zero(n), max3 = VectorXd::Zero(n),
+           max4 = VectorXd::Zero(n);
+  for (int k = 0; k <= 20000; ++k) {
+    const double s = k / 20000.0;
+    max1 = max1.cwiseMax(path.Derivative(1, s).cwiseAbs());
+    max2 = max2.cwiseMax(path.Derivative(2, s).cwiseAbs());
+    max3 = max3.cwiseMax(path.Derivative(3, s).cwiseAbs());
+    max4 = max4.cwiseMax(path.Derivative(4, s).cwiseAbs());
+  }
+  // The sampled maxima of these smooth functions are within ~1e-8 of the true ones; 2% margin.
+  max1 *= 1.02;
+  max2 *= 1.02;
+  max3 *= 1.02;
+  max4 *= 1.02;
+  double umax = 0.0, xmax = 0.0;
+  for (double u : r.path_acceleration) umax = std::max(umax, std::abs(u));
+  for (double sd : r.path_speed) xmax = std::max(xmax, sd * sd);
+  const double ds = 1.0 / static_cast<double>(r.grid.size() - 1), h = ds * ds / 8.0;
+  InteriorBounds b;
+  b.acceleration = h * (5.0 * max3 * umax + max4 * xmax);
+  b.velocity_sq = h * (2.0 * (max2.cwiseAbs2() + max1.cwiseProduct(max3)) * xmax +
+                       8.0 * max1.cwiseProduct(max2) * umax);
+  return b;
+}
+
+// Times: per_interval per grid interval over [0, T], and the grid points themselves.
+std::vector<double> DenseTimes(const TimeOptimalTrajectory& r, int per_interval) {
+  const long count = per_interval * static_cast<long>(r.grid.size() - 1);
+  std::vector<double> times;
+  for (long i = 0; i <= count; ++i) {
+    times.push_back(r.duration * static_cast<double>(i) / static_cast<double>(count));
+  }
+  for (const PathTimeLaw::Piece& p : r.time_law.pieces) times.push_back(p.t0);
+  return times;
+}
+
+struct DenseExcess {
+  double velocity = -1.0, acceleration = -1.0;  ///< max over samples of ratio − 1 (may be < 0)
+  double velocity_bound = 0.0, acceleration_bound = 0.0;  ///< at the worst sample
+  bool within_bounds = true;
+};
+
+DenseExcess CheckDense(const AnalyticPath& path, const KinematicLimits& limits,
+                       const TimeOptimalTrajectory& r, const InteriorBounds& bounds) {
+  DenseExcess e;
+  const StatusOr<std::vector<TimeOptimalSample>> samples = r.SampleAt(DenseTimes(r, 20));
+  EXPECT_THAT(samples, IsOk());
+  if (!samples.ok()) return e;
+  for (const TimeOptimalSample& x : *samples) {
+    for (int i = 0; i < path.dim(); ++i) {
+      const double v = limits.max_velocity[i], a = limits.max_acceleration[i];
+      const double rv = std::abs(x.qd[i]) / v, ra = std::abs(x.qdd[i]) / a;
+      if (rv - 1.0 > e.velocity) {
+        e.velocity = rv - 1.0;
+        e.velocity_bound = bounds.velocity_sq[i] / (v * v) / 2.0;  // √(1 + ε) − 1 <= ε/2
+      }
+      if (ra - 1.0 > e.acceleration) {
+        e.acceleration = ra - 1.0;
+        e.acceleration_bound = bounds.acceleration[i] / a;
+      }
+      if (x.qd[i] * x.qd[i] > v * v * (1.0 + 1e-12) + bounds.velocity_sq[i] ||
+          std::abs(x.qdd[i]) > a * (1.0 + 1e-12) + bounds.acceleration[i]) {
+        e.within_bounds = false;
+      }
+    }
+  }
+  return e;
+}
+
+// Both one-sided accelerations at every grid point, from the profile: q̈ = q''(s_k)x_k + q'(s_k)u.
+double WorstGridPointRatio(const AnalyticPath& path, const KinematicLimits& limits,
+                           const TimeOptimalTrajectory& r) {
+  double worst = 0.0;
+  const int N = static_cast<int>(r.grid.size()) - 1;
+  for (int k = 0; k <= N; ++k) {
+    const VectorXd d1 = path.Derivative(1, r.grid[k]), d2 = path.Derivative(2, r.grid[k]);
+    const double x = r.path_speed[k] * r.path_speed[k];
+    for (int side = 0; side < 2; ++side) {
+      const int interval = k - 1 + side;
+      if (interval < 0 || interval >= N) continue;
+      const double u = r.path_acceleration[interval];
+      for (int i = 0; i < path.dim(); ++i) {
+        worst = std::max(worst, std::abs(d1[i]) * r.path_speed[k] / limits.max_velocity[i]);
+        worst = std::max(worst, std::abs(d2[i] * x + d1[i] * u) / limits.max_acceleration[i]);
+      }
+    }
+  }
+  return worst;
+}
+
+KinematicLimits SevenJointLimits() {
+  return Limits(Vec({1.5, 1.2, 1.8, 1.0, 2.0, 1.6, 1.3}), Vec({4.0, 3.0, 5.0, 2.5, 6.0, 4.5, 3.5}),
+                Vec({30.0, 25.0, 40.0, 20.0, 50.0, 35.0, 30.0}));
+}
+
+KinematicLimits WithoutJerk(KinematicLimits l) {
+  l.max_jerk.resize(0);
+  return l;
+}
+
+TEST(TimeOptimalLimits, SevenJointPathIsWithinLimitsOnADenseResampling) {
+  const auto path = testing::RandomTrigPath(7, 3, 20261213);
+  const KinematicLimits limits = WithoutJerk(SevenJointLimits());
+  for (int N : {200, 1000}) {
+    SCOPED_TRACE("N = " + std::to_string(N));
+    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(N));
+    ASSERT_THAT(r, IsOk());
+    ASSERT_EQ(r->outcome, TimeOptimalOutcome::kOptimal) << r->message;
+    EXPECT_LE(WorstGridPointRatio(*path, limits, *r), 1.0 + 1e-9);
+    const DenseExcess e = CheckDense(*path, limits, *r, BoundsBetweenGridPoints(*path, *r));
+    EXPECT_TRUE(e.within_bounds);
+    std::cout << "N=" << N << " T=" << r->duration << " dense excess: velocity " << e.velocity
+              << " (bound " << e.velocity_bound << "), acceleration " << e.acceleration
+              << " (bound " << e.acceleration_bound << "); reported peaks "
+              << r->peaks.velocity - 1 << ", " << r->peaks.acceleration - 1 << "\n";
+    // The reported peaks come from the library's own dense check (other sample points): they
+    // see the same excess, to within what lies between sample points.
+    EXPECT_NEAR(r->peaks.velocity - 1.0, e.velocity, 0.1 * std::abs(e.velocity) + 1e-9);
+    EXPECT_NEAR(r->peaks.acceleration - 1.0, e.acceleration, 0.1 * std::abs(e.acceleration) + 1e-9);
+  }
+}
+
+double FitOrder(const std::vector<int>& sizes, const std::vector<double>& errors) {
+  const int m = static_cast<int>(sizes.size());
+  double mh = 0, me = 0;
+  for (int i = 0; i < m; ++i) {
+    mh += std::log(1.0 / sizes[i]) / m;
+    me += std::log(errors[i]) / m;
+  }
+  double num = 0, den = 0;
+  for (int i = 0; i < m; ++i) {
+    const double dh = std::log(1.0 / sizes[i]) - mh;
+    num += dh * (std::log(errors[i]) - me);
+    den += dh * dh;
+  }
+  return num / den;
+}
+
+TEST(TimeOptimalLimits, ExcessBetweenGridPointsIsSecondOrder) {
+  const auto path = testing::RandomTrigPath(7, 3, 7);
+  const KinematicLimits limits = WithoutJerk(SevenJointLimits());
+  const std::vector<int> sizes = {100, 200, 400, 800};
+  std::vector<double> excess;
+  for (int N : sizes) {
+    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(N));
+    ASSERT_THAT(r, IsOk());
+    const DenseExcess e = CheckDense(*path, limits, *r, BoundsBetweenGridPoints(*path, *r));
+    excess.push_back(std::max(e.velocity, e.acceleration));
+    ASSERT_GT(excess.back(), 0.0) << "no excess to measure at N = " << N;
+    std::cout << "N=" << N << " excess " << excess.back() << "\n";
+  }
+  const double order = FitOrder(sizes, excess);
+  std::cout << "observed order of the excess: " << order << "\n";
+  EXPECT_NEAR(order, 2.0, 0.3);
+}
+
+TEST(TimeOptimalPath, SamplesLieOnThePathAndSIsMonotone) {
+  const auto path = testing::RandomTrigPath(7, 3, 99);
+  for (bool jerk : {false, true}) {
+    SCOPED_TRACE(jerk ? "jerk" : "no jerk");
+    const KinematicLimits limits = jerk ? SevenJointLimits() : WithoutJerk(SevenJointLimits());
+    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(500));
+    ASSERT_THAT(r, IsOk());
+    ASSERT_TRUE(r->has_trajectory()) << r->message;
+    const StatusOr<std::vector<TimeOptimalSample>> samples = r->Sample(Sampling::Count(20001));
+    ASSERT_THAT(samples, IsOk());
+    double previous = 0.0, worst_q = 0.0;
+    for (const TimeOptimalSample& x : *samples) {
+      EXPECT_GE(x.s, previous);
+      previous = x.s;
+      worst_q = std::max(worst_q, (x.q - path->Derivative(0, x.s)).lpNorm<Eigen::Infinity>());
+    }
+    EXPECT_LE(worst_q, 1e-9);
+    EXPECT_EQ(samples->front().s, 0.0);
+    EXPECT_NEAR(samples->back().s, 1.0, 1e-12);
+    EXPECT_EQ(samples->back().t, r->duration);
+    // q̇ and q̈ are the time derivatives of q(s(t)) and q̇ (central differences of samples).
+    const double t = 0.37 * r->duration, h = 1e-5;
+    const StatusOr<std::vector<TimeOptimalSample>> fd = r->SampleAt({t, t + h, t - h});
+    ASSERT_THAT(fd, IsOk());
+    const VectorXd qd_fd = ((*fd)[1].q - (*fd)[2].q) / (2 * h);
+    const VectorXd qdd_fd = ((*fd)[1].qd - (*fd)[2].qd) / (2 * h);
+    EXPECT_LT((qd_fd - (*fd)[0].qd).lpNorm<Eigen::Infinity>(), 1e-6);
+    EXPECT_LT((qdd_fd - (*fd)[0].qdd).lpNorm<Eigen::Infinity>(), 1e-3);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Convergence of the duration: first order in Δs on curved paths (stated in time_optimal.h).
+TEST(TimeOptimalConvergence, DurationConvergesAtFirstOrder) {
+  struct Case {
+    const char* name;
+    std::shared_ptr<AnalyticPath> path;
+    KinematicLimits limits;
+  };
+  const std::vector<Case> cases = {
+      {"circle", testing::CirclePath(0.5, 1.0), Limits(Vec({1.0, 1.0}), Vec({1.5, 1.5}))},
+      {"trig7", testing::RandomTrigPath(7, 3, 5), WithoutJerk(SevenJointLimits())},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const StatusOr<TimeOptimalTrajectory> ref =
+        TimeOptimalScaling(c.path, c.limits, Options(256000));
+    ASSERT_THAT(ref, IsOk());
+    const std::vector<int> sizes = {250, 500, 1000, 2000, 4000};
+    std::vector<double> errors;
+    for (int N : sizes) {
+      const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(c.path, c.limits, Options(N));
+      ASSERT_THAT(r, IsOk());
+      errors.push_back(std::abs(r->duration - ref->duration));
+      std::cout << c.name << " N=" << N << " T=" << r->duration << " err=" << errors.back()
+                << "\n";
+    }
+    const double order = FitOrder(sizes, errors);
+    std::cout << c.name << ": T_ref=" << ref->duration << " observed order " << order << "\n";
+    EXPECT_NEAR(order, 1.0, 0.15);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bang-bang structure: on every interval some limit is active, except where the accelerating
+// forward pass meets the braking boundary of the controllable sets (the interval before a local
+// maximum of the profile, at most one per maximum), where s̈ interpolates between the two.
+TEST(TimeOptimalStructure, SomeLimitIsActiveAlmostEverywhere) {
+  const auto path = testing::RandomTrigPath(7, 3, 11);
+  const StatusOr<TimeOptimalTrajectory> r =
+      TimeOptimalScaling(path, WithoutJerk(SevenJointLimits()), Options(1000));
+  ASSERT_THAT(r, IsOk());
+  const int N = static_cast<int>(r->active.size());
+  int none = 0, maxima = 0, velocity = 0, acceleration = 0;
+  for (int k = 0; k < N; ++k) {
+    if (r->active[k].kind == ConstraintKind::kNone) ++none;
+    if (r->active[k].kind == ConstraintKind::kVelocity) ++velocity;
+    if (r->active[k].kind == ConstraintKind::kAcceleration) ++acceleration;
+  }
+  for (int k = 1; k < N; ++k) {
+    if (r->path_acceleration[k - 1] > 0.0 && r->path_acceleration[k] <= 0.0) ++maxima;
+  }
+  std::cout << "intervals " << N << ": velocity " << velocity << ", acceleration "
+            << acceleration << ", none " << none << "; profile maxima " << maxima << "\n";
+  EXPECT_LE(none, maxima);
+  EXPECT_GT(velocity + acceleration, 0.95 * N);
+}
+
 }  // namespace
 }  // namespace geodesic
