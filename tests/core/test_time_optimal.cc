@@ -177,7 +177,6 @@ INSTANTIATE_TEST_SUITE_P(Cases, TimeOptimalLine, ::testing::Range(0, 4),
                            return std::string(LineSetups()[param.param].name);
                          });
 
-
 TEST(TimeOptimalClosedForm, SingleActiveJointMatchesItsOneDimensionalOptimum) {
   // Joint 0 moves 1.2 rad on a line; joints 1 and 2 wiggle along curves whose generous limits
   // never bind. The answer is joint 0's 1-D trapezoid (in s: X = (v0/1.2)², U = a0/1.2).
@@ -206,8 +205,8 @@ TEST(TimeOptimalClosedForm, StaticJointIsUnconstrainedByItsLimits) {
   // Joint 1 never moves (q'_1 = q''_1 = 0): its tiny limits must not matter.
   const auto path = testing::LinePath(Vec({0.0, 0.7, 0.0}), Vec({1.0, 0.0, -0.5}));
   const auto reference = testing::LinePath(Vec({0.0, 0.0}), Vec({1.0, -0.5}));
-  const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(
-      path, Limits(Vec({1.0, 1e-9, 1.0}), Vec({2.0, 1e-9, 2.0})), Options(500));
+  const StatusOr<TimeOptimalTrajectory> r =
+      TimeOptimalScaling(path, Limits(Vec({1.0, 1e-9, 1.0}), Vec({2.0, 1e-9, 2.0})), Options(500));
   const StatusOr<TimeOptimalTrajectory> ref =
       TimeOptimalScaling(reference, Limits(Vec({1.0, 1.0}), Vec({2.0, 2.0})), Options(500));
   ASSERT_THAT(r, IsOk());
@@ -219,8 +218,7 @@ TEST(TimeOptimal, ZeroLengthPathTakesNoTime) {
   const auto path = testing::LinePath(Vec({0.3, -0.2}), Vec({0.0, 0.0}));
   for (bool jerk : {false, true}) {
     const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(
-        path,
-        Limits(Vec({1.0, 1.0}), Vec({1.0, 1.0}), jerk ? Vec({1.0, 1.0}) : VectorXd()),
+        path, Limits(Vec({1.0, 1.0}), Vec({1.0, 1.0}), jerk ? Vec({1.0, 1.0}) : VectorXd()),
         Options(100));
     ASSERT_THAT(r, IsOk());
     EXPECT_TRUE(r->has_trajectory());
@@ -366,8 +364,8 @@ TEST(TimeOptimalLimits, SevenJointPathIsWithinLimitsOnADenseResampling) {
     EXPECT_TRUE(e.within_bounds);
     std::cout << "N=" << N << " T=" << r->duration << " dense excess: velocity " << e.velocity
               << " (bound " << e.velocity_bound << "), acceleration " << e.acceleration
-              << " (bound " << e.acceleration_bound << "); reported peaks "
-              << r->peaks.velocity - 1 << ", " << r->peaks.acceleration - 1 << "\n";
+              << " (bound " << e.acceleration_bound << "); reported peaks " << r->peaks.velocity - 1
+              << ", " << r->peaks.acceleration - 1 << "\n";
     // The reported peaks come from the library's own dense check (other sample points): they
     // see the same excess, to within what lies between sample points.
     EXPECT_NEAR(r->peaks.velocity - 1.0, e.velocity, 0.1 * std::abs(e.velocity) + 1e-9);
@@ -463,8 +461,7 @@ TEST(TimeOptimalConvergence, DurationConvergesAtFirstOrder) {
       const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(c.path, c.limits, Options(N));
       ASSERT_THAT(r, IsOk());
       errors.push_back(std::abs(r->duration - ref->duration));
-      std::cout << c.name << " N=" << N << " T=" << r->duration << " err=" << errors.back()
-                << "\n";
+      std::cout << c.name << " N=" << N << " T=" << r->duration << " err=" << errors.back() << "\n";
     }
     const double order = FitOrder(sizes, errors);
     std::cout << c.name << ": T_ref=" << ref->duration << " observed order " << order << "\n";
@@ -491,10 +488,337 @@ TEST(TimeOptimalStructure, SomeLimitIsActiveAlmostEverywhere) {
   for (int k = 1; k < N; ++k) {
     if (r->path_acceleration[k - 1] > 0.0 && r->path_acceleration[k] <= 0.0) ++maxima;
   }
-  std::cout << "intervals " << N << ": velocity " << velocity << ", acceleration "
-            << acceleration << ", none " << none << "; profile maxima " << maxima << "\n";
+  std::cout << "intervals " << N << ": velocity " << velocity << ", acceleration " << acceleration
+            << ", none " << none << "; profile maxima " << maxima << "\n";
   EXPECT_LE(none, maxima);
   EXPECT_GT(velocity + acceleration, 0.95 * N);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Jerk limits.
+
+// On a line the jerk-limited optimum is the 7-segment profile: in s, with ṡ <= ṡmax,
+// |s̈| <= U = min_i a_i/|Δ_i| and |s⃛| <= Js = min_i j_i/|Δ_i|, when both ṡmax and U are reached
+// (ṡmax/U >= U/Js, and a cruise phase remains), rest to rest: T = 1/ṡmax + ṡmax/U + U/Js, i.e.
+// the trapezoid's duration plus U/Js. The filter reproduces it exactly with τ = U/Js.
+TEST(TimeOptimalJerk, StraightLineGivesTheSevenSegmentOptimum) {
+  const VectorXd delta = Vec({1.0, -0.5, 0.8});
+  // ṡmax = 0.31/0.5 = 0.62 (joint 1), U = 2/1 = 2 (joint 0), Js = min(40/1, 10/0.5, 30/0.8) = 20
+  // (joint 1): τ = 0.1 s <= ṡmax/U = 0.31 s. The first window, max a_i/j_i = 0.2 s, is too long.
+  const KinematicLimits limits =
+      Limits(Vec({1.0, 0.31, 1.0}), Vec({2.0, 2.0, 2.0}), Vec({40.0, 10.0, 30.0}));
+  const double sdmax = 0.62, U = 2.0, Js = 20.0;
+  const double exact = 1.0 / sdmax + sdmax / U + U / Js;
+  const auto path = testing::LinePath(Vec({0.1, 0.2, -0.3}), delta);
+  LineCase c{sdmax * sdmax, U, 0.0, 0.0};
+  for (int N : {100, 1000, 10000}) {
+    SCOPED_TRACE("N = " + std::to_string(N));
+    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(N));
+    ASSERT_THAT(r, IsOk());
+    ASSERT_EQ(r->outcome, TimeOptimalOutcome::kJerkLimited) << r->message;
+    std::cout << r->message << "\n";
+    EXPECT_NEAR(r->filter_window, U / Js, 1e-12);
+    EXPECT_NEAR(r->time_stretch, 1.0, 1e-12);
+    // The velocity/acceleration optimum on the grid plus τ, and the continuous optimum within
+    // the line's discretization bound.
+    EXPECT_NEAR(r->duration, LineDurationDiscrete(c, N) + U / Js, 1e-15 * N * exact);
+    EXPECT_GE(r->duration, exact - 1e-15 * N * exact);
+    EXPECT_LE(r->duration - exact, LineErrorBound(c, N) + 1e-15 * N * exact);
+    EXPECT_NEAR(r->jerk_slowdown, r->duration / r->optimal_duration, 1e-15);
+    // All three limits are reached, none exceeded.
+    EXPECT_NEAR(r->peaks.velocity, 1.0, 1e-9);
+    EXPECT_NEAR(r->peaks.acceleration, 1.0, 1e-9);
+    EXPECT_NEAR(r->peaks.jerk, 1.0, 1e-9);
+    EXPECT_EQ(r->peaks.jerk_joint, 1);
+  }
+}
+
+struct JerkExcess {
+  double velocity = -1.0, acceleration = -1.0, jerk = -1.0;  ///< max ratio − 1
+  double jerk_fd = -1.0;  ///< max |q̈(t + h) − q̈(t)|/(h·j) − 1 (mean-value bound on the jerk)
+  double accel_fd = -1.0;  ///< max |q̇(t + h) − q̇(t)|/(h·a) − 1
+};
+
+// The jerk-limited trajectory on `per_interval` × N uniform times, with q⃛ from the samples and
+// independently from differences of q̈ and q̇ between consecutive samples (by the mean value
+// theorem these are averages of q⃛ and q̈, so they cannot exceed the limits if the limits hold
+// everywhere; they also check that q̈ is continuous).
+JerkExcess CheckJerkDense(const KinematicLimits& limits, const TimeOptimalTrajectory& r,
+                          int per_interval) {
+  JerkExcess e;
+  const long count = per_interval * static_cast<long>(r.grid.size() - 1);
+  std::vector<double> times;
+  for (long i = 0; i <= count; ++i) {
+    times.push_back(r.duration * static_cast<double>(i) / static_cast<double>(count));
+  }
+  const StatusOr<std::vector<TimeOptimalSample>> samples = r.SampleAt(times);
+  EXPECT_THAT(samples, IsOk());
+  if (!samples.ok()) return e;
+  const int n = static_cast<int>(limits.max_velocity.size());
+  for (size_t k = 0; k < samples->size(); ++k) {
+    const TimeOptimalSample& x = (*samples)[k];
+    for (int i = 0; i < n; ++i) {
+      e.velocity = std::max(e.velocity, std::abs(x.qd[i]) / limits.max_velocity[i] - 1.0);
+      e.acceleration =
+          std::max(e.acceleration, std::abs(x.qdd[i]) / limits.max_acceleration[i] - 1.0);
+      e.jerk = std::max(e.jerk, std::abs(x.qddd[i]) / limits.max_jerk[i] - 1.0);
+      if (k == 0) continue;
+      const TimeOptimalSample& y = (*samples)[k - 1];
+      const double h = x.t - y.t;
+      e.jerk_fd = std::max(e.jerk_fd, std::abs(x.qdd[i] - y.qdd[i]) / h / limits.max_jerk[i] - 1);
+      e.accel_fd =
+          std::max(e.accel_fd, std::abs(x.qd[i] - y.qd[i]) / h / limits.max_acceleration[i] - 1);
+    }
+  }
+  return e;
+}
+
+TEST(TimeOptimalJerk, SevenJointPathIsWithinAllLimits) {
+  for (std::uint64_t seed : {20261213u, 3u, 4u}) {
+    const auto path = testing::RandomTrigPath(7, 3, seed);
+    const KinematicLimits limits = SevenJointLimits();
+    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(1000));
+    ASSERT_THAT(r, IsOk());
+    ASSERT_EQ(r->outcome, TimeOptimalOutcome::kJerkLimited) << r->message;
+    std::cout << r->message << "\n";
+    EXPECT_LE(r->peaks.velocity, 1.0 + 1e-9);
+    EXPECT_LE(r->peaks.acceleration, 1.0 + 1e-9);
+    EXPECT_LE(r->peaks.jerk, 1.0 + 1e-9);
+    const JerkExcess e = CheckJerkDense(limits, *r, 20);
+    std::cout << "dense excess: velocity " << e.velocity << ", acceleration " << e.acceleration
+              << ", jerk " << e.jerk << "; from differences: acceleration " << e.accel_fd
+              << ", jerk " << e.jerk_fd << "\n";
+    EXPECT_LE(e.velocity, 1e-6);
+    EXPECT_LE(e.acceleration, 1e-6);
+    EXPECT_LE(e.jerk, 1e-6);
+    EXPECT_LE(e.jerk_fd, 1e-6);
+    EXPECT_LE(e.accel_fd, 1e-6);
+    EXPECT_NEAR(r->jerk_slowdown, r->duration / r->optimal_duration, 1e-15);
+    EXPECT_GT(r->jerk_slowdown, 1.0);
+  }
+}
+
+TEST(TimeOptimalJerk, TighterJerkIsSlower) {
+  const auto path = testing::RandomTrigPath(7, 3, 20261213);
+  double previous = 0.0;
+  for (double factor : {4.0, 1.0, 0.25, 0.0625}) {
+    KinematicLimits limits = SevenJointLimits();
+    limits.max_jerk *= factor;
+    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(1000));
+    ASSERT_THAT(r, IsOk());
+    ASSERT_EQ(r->outcome, TimeOptimalOutcome::kJerkLimited) << r->message;
+    std::cout << "jerk x" << factor << ": " << r->message << "\n";
+    EXPECT_GT(r->duration, previous);
+    EXPECT_LE(r->peaks.jerk, 1.0 + 1e-9);
+    previous = r->duration;
+  }
+}
+
+TEST(TimeOptimalJerk, MovingBoundariesKeepTheirSpeedsAndStartWithoutAcceleration) {
+  const auto path = testing::RandomTrigPath(7, 3, 20261213);
+  const KinematicLimits limits = SevenJointLimits();
+  const StatusOr<TimeOptimalTrajectory> r =
+      TimeOptimalScaling(path, limits, Options(1000, 0.2, 0.3));
+  ASSERT_THAT(r, IsOk());
+  ASSERT_EQ(r->outcome, TimeOptimalOutcome::kJerkLimited) << r->message;
+  std::cout << r->message << "\n";
+  const StatusOr<std::vector<TimeOptimalSample>> ends = r->SampleAt({0.0, r->duration});
+  ASSERT_THAT(ends, IsOk());
+  EXPECT_EQ((*ends)[0].s, 0.0);
+  EXPECT_NEAR((*ends)[0].sd, 0.2, 1e-12);
+  EXPECT_NEAR((*ends)[0].sdd, 0.0, 1e-9);
+  EXPECT_NEAR((*ends)[1].s, 1.0, 1e-12);
+  EXPECT_NEAR((*ends)[1].sd, 0.3, 1e-12);
+  EXPECT_NEAR((*ends)[1].sdd, 0.0, 1e-9);
+  const JerkExcess e = CheckJerkDense(limits, *r, 20);
+  EXPECT_LE(std::max({e.velocity, e.acceleration, e.jerk, e.jerk_fd}), 1e-6);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Infeasible boundary speeds are outcomes (no trajectory), not errors.
+TEST(TimeOptimalOutcome, InfeasibleBoundarySpeedsAreReported) {
+  // On the line of the closed-form tests ṡmax = 0.62 (joint 1: 0.31/0.5) and U = 2.
+  const auto path = testing::LinePath(Vec({0.0, 0.0, 0.0}), Vec({1.0, -0.5, 0.8}));
+  const KinematicLimits limits = Limits(Vec({1.0, 0.31, 1.0}), Vec({2.0, 2.0, 2.0}));
+  struct Case {
+    double start, end;
+    TimeOptimalOutcome outcome;
+  };
+  const std::vector<Case> cases = {
+      {0.63, 0.0, TimeOptimalOutcome::kInfeasibleStartSpeed},  // above the velocity limit
+      {0.0, 0.63, TimeOptimalOutcome::kInfeasibleEndSpeed},
+      {0.62, 0.0, TimeOptimalOutcome::kOptimal},  // exactly the limit: admissible
+      {0.0, 0.62, TimeOptimalOutcome::kOptimal},
+  };
+  for (const Case& c : cases) {
+    const StatusOr<TimeOptimalTrajectory> r =
+        TimeOptimalScaling(path, limits, Options(100, c.start, c.end));
+    ASSERT_THAT(r, IsOk());
+    EXPECT_EQ(r->outcome, c.outcome) << c.start << " -> " << c.end << ": " << r->message;
+    EXPECT_FALSE(r->message.empty());
+    if (c.outcome == TimeOptimalOutcome::kOptimal) continue;
+    EXPECT_FALSE(r->has_trajectory());
+    EXPECT_TRUE(std::isnan(r->duration));
+    EXPECT_THAT(r->SampleAt(0.0), IsErrorWithField(StatusCode::kFailedPrecondition, "t"));
+    std::cout << TimeOptimalOutcomeName(r->outcome) << ": " << r->message << "\n";
+  }
+}
+
+TEST(TimeOptimalOutcome, StartTooFastToBrakeInTimeIsInfeasible) {
+  // A short line with a tiny acceleration limit: within the velocity limit at s = 0, but the
+  // path ends (at rest) before the speed can be brought down: ṡ0² <= 2U·1 is needed.
+  const auto path = testing::LinePath(Vec({0.0}), Vec({1.0}));
+  const KinematicLimits limits = Limits(Vec({10.0}), Vec({0.5}));
+  const double largest = std::sqrt(2.0 * 0.5);  // ṡ0 with x0 = 2U
+  const StatusOr<TimeOptimalTrajectory> fast =
+      TimeOptimalScaling(path, limits, Options(1000, 1.01 * largest, 0.0));
+  const StatusOr<TimeOptimalTrajectory> ok =
+      TimeOptimalScaling(path, limits, Options(1000, largest, 0.0));
+  ASSERT_THAT(fast, IsOk());
+  ASSERT_THAT(ok, IsOk());
+  EXPECT_EQ(fast->outcome, TimeOptimalOutcome::kInfeasibleStartSpeed) << fast->message;
+  EXPECT_EQ(ok->outcome, TimeOptimalOutcome::kOptimal) << ok->message;
+  EXPECT_NEAR(ok->duration, largest / 0.5, 1e-12);  // braking all the way at U
+}
+
+TEST(TimeOptimalOutcome, EndSpeedOutOfReachIsReported) {
+  // From rest, a line with U = 0.1 reaches at most x = 2U = 0.2 at s = 1: ṡ1 = 0.6 is admissible
+  // there (ṡmax = 0.62) but cannot be reached.
+  const auto line = testing::LinePath(Vec({0.0, 0.0, 0.0}), Vec({1.0, -0.5, 0.8}));
+  const StatusOr<TimeOptimalTrajectory> slow = TimeOptimalScaling(
+      line, Limits(Vec({1.0, 0.31, 1.0}), Vec({0.1, 2.0, 2.0})), Options(200, 0.0, 0.6));
+  ASSERT_THAT(slow, IsOk());
+  EXPECT_EQ(slow->outcome, TimeOptimalOutcome::kInfeasibleEndSpeed) << slow->message;
+
+  // Joint 0 runs a line (ṡ <= 1); joint 1 = 0.05 sin(9.5πs) has |q'_1| = 0.05·9.5π ≈ 1.49 at
+  // s = 9/9.5 ≈ 0.947 and 0 at s = 1, so with v_1 = 0.3 the speed must drop to ṡ <= 0.2 at
+  // s ≈ 0.947 and cannot climb back to the admissible end speed 0.9 within U <= a_0 = 1 (that
+  // needs 2U·0.053 >= 0.81 − 0.04). No path speed at s = 0 leads to that end.
+  MatrixXd a = MatrixXd::Zero(2, 1), b = MatrixXd::Zero(2, 1);
+  a(1, 0) = 0.05;
+  const auto path = std::make_shared<AnalyticPath>(Vec({0.0, 0.0}), Vec({1.0, 0.0}), a, b,
+                                                   Vec({9.5 * std::numbers::pi}));
+  const KinematicLimits limits = Limits(Vec({1.0, 0.3}), Vec({1.0, 100.0}));
+  const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(500, 0, 0.9));
+  ASSERT_THAT(r, IsOk());
+  EXPECT_EQ(r->outcome, TimeOptimalOutcome::kNotControllable) << r->message;
+  EXPECT_FALSE(r->has_trajectory());
+  std::cout << TimeOptimalOutcomeName(r->outcome) << ": " << r->message << "\n";
+  // A reachable end speed on the same path is fine.
+  const StatusOr<TimeOptimalTrajectory> ok =
+      TimeOptimalScaling(path, limits, Options(500, 0, 0.25));
+  ASSERT_THAT(ok, IsOk());
+  EXPECT_EQ(ok->outcome, TimeOptimalOutcome::kOptimal) << ok->message;
+  EXPECT_NEAR(ok->path_speed.back(), 0.25, 1e-12);
+}
+
+TEST(TimeOptimalOutcome, JerkLimitsKeepTheInfeasibleOutcomes) {
+  const auto path = testing::LinePath(Vec({0.0}), Vec({1.0}));
+  const StatusOr<TimeOptimalTrajectory> r =
+      TimeOptimalScaling(path, Limits(Vec({1.0}), Vec({1.0}), Vec({1.0})), Options(100, 1.5, 0.0));
+  ASSERT_THAT(r, IsOk());
+  EXPECT_EQ(r->outcome, TimeOptimalOutcome::kInfeasibleStartSpeed) << r->message;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: errors naming the field (relative to the request's time_scaling message).
+TEST(TimeOptimalBadInput, NamesTheOffendingField) {
+  const auto path = testing::LinePath(Vec({0.0, 0.0, 0.0}), Vec({1.0, 1.0, 1.0}));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const KinematicLimits good =
+      Limits(Vec({1.0, 1.0, 1.0}), Vec({1.0, 1.0, 1.0}), Vec({1.0, 1.0, 1.0}));
+  struct Case {
+    std::string field;
+    StatusCode code;
+    KinematicLimits limits;
+    TimeOptimalOptions options;
+  };
+  std::vector<Case> cases;
+  auto limit_case = [&](const std::string& field, int which, VectorXd value) {
+    KinematicLimits l = good;
+    (which == 0 ? l.max_velocity : which == 1 ? l.max_acceleration : l.max_jerk) = value;
+    cases.push_back({field, StatusCode::kInvalidArgument, l, Options(100)});
+  };
+  const char* names[] = {"max_velocity", "max_acceleration", "max_jerk"};
+  for (int w = 0; w < 3; ++w) {
+    const std::string name = names[w];
+    limit_case(name + "[0]", w, Vec({0.0, 1.0, 1.0}));
+    limit_case(name + "[1]", w, Vec({1.0, -2.0, 1.0}));
+    limit_case(name + "[2]", w, Vec({1.0, 1.0, nan}));
+    limit_case(name + "[2]", w, Vec({1.0, 1.0, inf}));
+    limit_case(name, w, Vec({1.0, 1.0}));            // wrong count
+    limit_case(name, w, Vec({1.0, 1.0, 1.0, 1.0}));  // wrong count
+    if (w < 2) limit_case(name, w, VectorXd());      // missing (jerk may be empty)
+  }
+  auto option_case = [&](const std::string& field, StatusCode code, TimeOptimalOptions o) {
+    cases.push_back({field, code, good, o});
+  };
+  for (int n : {-5, 0, 1}) option_case("grid_intervals", StatusCode::kInvalidArgument, Options(n));
+  option_case("grid_intervals", StatusCode::kResourceExhausted,
+              Options(TimeOptimalOptions::kMaxGridIntervals + 1));
+  option_case("start_path_speed", StatusCode::kInvalidArgument, Options(100, -1.0, 0.0));
+  option_case("start_path_speed", StatusCode::kInvalidArgument, Options(100, nan, 0.0));
+  option_case("end_path_speed", StatusCode::kInvalidArgument, Options(100, 0.0, inf));
+  TimeOptimalOptions o = Options(100);
+  o.check_points_per_piece = -1;
+  option_case("check_points_per_piece", StatusCode::kInvalidArgument, o);
+  o.check_points_per_piece = 65;
+  option_case("check_points_per_piece", StatusCode::kInvalidArgument, o);
+
+  for (const Case& c : cases) {
+    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, c.limits, c.options);
+    EXPECT_THAT(r, IsErrorWithField(c.code, c.field));
+    if (!r.ok()) std::cout << r.status().ToString() << "\n";
+  }
+  EXPECT_THAT(TimeOptimalScaling(nullptr, good, Options(100)),
+              IsErrorWithField(StatusCode::kInvalidArgument, "path"));
+  const StatusOr<TimeOptimalTrajectory> wrong_count =
+      TimeOptimalScaling(testing::LinePath(Vec({0.0, 0.0}), Vec({1.0, 1.0})), good, Options(10));
+  ASSERT_FALSE(wrong_count.ok());
+  EXPECT_EQ(wrong_count.status().message(), "expected 2 entries, got 3");
+  // The bounds of the grid are accepted.
+  EXPECT_THAT(TimeOptimalScaling(path, good, Options(2)), IsOk());
+}
+
+TEST(TimeOptimalOptions, DefaultsAreValid) { EXPECT_THAT(TimeOptimalOptions().Validate(), IsOk()); }
+
+// A path whose derivatives are not finite somewhere is a failed precondition, not a crash.
+class BrokenPath final : public GeometricPath {
+ public:
+  int dim() const override { return 2; }
+  void Evaluate(double s, VectorXd* q, VectorXd* dq, VectorXd* ddq) const override {
+    const double bad = s > 0.5 ? std::numeric_limits<double>::quiet_NaN() : 0.0;
+    if (q) *q = Vec({s, bad});
+    if (dq) *dq = Vec({1.0, bad});
+    if (ddq) *ddq = Vec({0.0, 0.0});
+  }
+};
+
+TEST(TimeOptimalBadInput, NonFinitePathIsAFailedPrecondition) {
+  const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(
+      std::make_shared<BrokenPath>(), Limits(Vec({1.0, 1.0}), Vec({1.0, 1.0})), Options(100));
+  EXPECT_THAT(r, IsErrorWithField(StatusCode::kFailedPrecondition, "path"));
+}
+
+TEST(TimeOptimalSampling, ErrorsNameTheTime) {
+  const auto path = testing::LinePath(Vec({0.0}), Vec({1.0}));
+  const StatusOr<TimeOptimalTrajectory> r =
+      TimeOptimalScaling(path, Limits(Vec({1.0}), Vec({1.0})), Options(100));
+  ASSERT_THAT(r, IsOk());
+  EXPECT_THAT(r->SampleAt(std::numeric_limits<double>::quiet_NaN()),
+              IsErrorWithField(StatusCode::kInvalidArgument, "t"));
+  EXPECT_THAT(r->SampleAt(-0.1), IsErrorWithField(StatusCode::kOutOfRange, "t"));
+  EXPECT_THAT(r->SampleAt(r->duration * 1.01), IsErrorWithField(StatusCode::kOutOfRange, "t"));
+  EXPECT_THAT(r->SampleAt(r->duration * (1 + 1e-14)), IsOk());  // rounding is clamped
+  EXPECT_THAT(r->SampleAt(std::vector<double>{0.0, 0.5, -1.0}),
+              IsErrorWithField(StatusCode::kOutOfRange, "times[2]"));
+  EXPECT_THAT(r->Sample(Sampling::Count(1)),
+              IsErrorWithField(StatusCode::kInvalidArgument, "sampling.count"));
+  const StatusOr<std::vector<TimeOptimalSample>> samples = r->Sample(Sampling::Step(0.01));
+  ASSERT_THAT(samples, IsOk());
+  EXPECT_EQ(samples->back().t, r->duration);
+  EXPECT_NEAR(samples->back().s, 1.0, 1e-12);
 }
 
 }  // namespace

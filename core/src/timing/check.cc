@@ -77,7 +77,7 @@ class Accumulator {
     const double limit = 1.0 + kCheckTolerance;
     if (point_v > limit || point_a > limit || point_j_curvature > limit) {
       r_->excess.push_back(
-          Excess{t, std::max({point_v, std::sqrt(point_a), std::sqrt(point_j_curvature)})});
+          Excess{t, std::max({point_v, std::sqrt(point_a), std::cbrt(point_j_curvature)})});
     }
   }
 

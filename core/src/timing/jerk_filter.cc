@@ -4,7 +4,9 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../format_internal.h"
@@ -55,9 +57,12 @@ int CoastIntervals(double sd, double tau, double ds, int intervals) {
   return count > intervals ? intervals + 1 : static_cast<int>(count);
 }
 
-constexpr int kMaxJerkIterations = 30;
-// Iterations that only calibrate τ (from the filter-dominated jerk) before any tightening.
-constexpr int kCalibrationIterations = 3;
+constexpr int kMaxJerkIterations = 40;
+// Calibration of τ: at most this many steps per round, until the filter part of the jerk is
+// within kWindowTolerance of its limit; at most kMaxRecalibrations rounds after the first.
+constexpr int kMaxCalibrationSteps = 6;
+constexpr int kMaxRecalibrations = 3;
+constexpr double kWindowTolerance = 0.02;
 // Each tightening overshoots by this fraction so that the iteration does not creep.
 constexpr double kTighteningMargin = 1e-3;
 
@@ -159,10 +164,19 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
   PathTimeLaw va_law;
   double offset = 0.0, tau_used = tau;
   bool have_law = false;
+  struct Candidate {
+    PathTimeLaw law;
+    CheckReport report;
+    double tau;
+  };
+  std::optional<Candidate> best;  // the fastest law found within the limits
   std::vector<double> need(N + 1);
   result->met = false;
   result->message.clear();
 
+  enum class Phase { kCalibrate, kTighten };
+  Phase phase = Phase::kCalibrate;
+  int calibration_steps = 0, recalibrations = 0;
   int it = 1;
   for (; it <= kMaxJerkIterations; ++it) {
     VaRequest request;
@@ -197,18 +211,35 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
     GEODESIC_RETURN_IF_ERROR(CheckTimeLaw(path, limits, result->law, N, settings, &result->report));
     have_law = true;
     const CheckReport& r = result->report;
-    if (r.max_ratio <= 1.0 + kCheckTolerance) break;
+    const bool within = r.max_ratio <= 1.0 + kCheckTolerance;
+    if (within && (!best || result->law.end_time < best->law.end_time)) {
+      best = Candidate{result->law, result->report, tau_used};
+    }
+    const bool window_off = r.filter_need > 0.0 && std::abs(r.filter_need - 1.0) > kWindowTolerance;
+    if (phase == Phase::kTighten && within) {
+      // Within the limits. If the slow-downs left the window longer than the filter part of the
+      // jerk needs, shrink it and go on (the fastest law within the limits is kept).
+      if (!window_off || r.filter_need > 1.0 || recalibrations == kMaxRecalibrations) break;
+      phase = Phase::kCalibrate;
+      calibration_steps = 0;
+      ++recalibrations;
+    }
+    if (phase == Phase::kCalibrate) {
+      // Set τ so that the filter part q'·s⃛ of the jerk, which scales like 1/τ, meets the limit
+      // where it dominates; damped after two steps (the filtered s̈ itself changes with τ).
+      if (window_off && calibration_steps < kMaxCalibrationSteps) {
+        tau *= std::pow(r.filter_need, calibration_steps < 2 ? 1.0 : 0.5);
+        ++calibration_steps;
+        continue;
+      }
+      phase = Phase::kTighten;
+      if (within) break;
+    }
 
     bool changed = false;
-    // The window: the filter part q'·s⃛ of the jerk scales like 1/τ.
-    if (r.filter_need > 0.0) {
-      double next = tau * r.filter_need;
-      if (it > kCalibrationIterations) next = std::max(next, tau);
-      if (std::abs(next - tau) > 1e-12 * tau) {
-        tau = next;
-        changed = true;
-      }
-      if (it <= kCalibrationIterations && std::abs(r.filter_need - 1.0) > 0.01) continue;
+    if (r.filter_need > 1.0 + kCheckTolerance) {
+      tau *= r.filter_need;
+      changed = true;
     }
     // Local slow-down where velocity, acceleration or the curvature part of the jerk is over:
     // tighten the limits of the underlying problem at every grid point that the filter window
@@ -253,6 +284,12 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
   result->iterations = std::min(it, kMaxJerkIterations);
   result->tau = tau_used;
   result->stretch = 1.0;
+  if (best) {
+    result->law = std::move(best->law);
+    result->report = std::move(best->report);
+    result->tau = best->tau;
+    have_law = true;
+  }
   if (!have_law) return OkStatus();
 
   if (result->report.max_ratio > 1.0 && rest_to_rest) {
@@ -263,7 +300,9 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
     GEODESIC_RETURN_IF_ERROR(CheckTimeLaw(path, limits, result->law, N, settings, &result->report));
   }
   result->met = result->report.max_ratio <= 1.0 + kCheckTolerance;
-  if (!result->met) {
+  if (result->met) {
+    result->message.clear();
+  } else {
     result->message = "after " + std::to_string(result->iterations) +
                       " refinement iterations the jerk-filtered trajectory still exceeds a limit "
                       "by a factor " +

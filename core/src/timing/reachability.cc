@@ -147,12 +147,11 @@ void SolveVa(const PathGrid& grid, const KinematicLimits& limits, const VaReques
   p->x[0] = std::clamp(x0, p->lo[0], p->hi[0]);
   for (int k = 0; k < N; ++k) {
     BuildStage(grid, limits, request, k, p->lo[k + 1], p->hi[k + 1], &ws->stage);
-    double ulo = 0.0, uhi = 0.0;
-    UInterval(ws->stage, p->x[k], &ulo, &uhi);
-    // x_k ∈ K_k, so ulo <= uhi up to rounding; uhi is finite (bounded by next_hi).
-    // u is kept as the LP gives it (recomputing it from x_{k+1} − x_k would cost ~eps·x/(2Δs·u)
-    // of relative accuracy, i.e. grow with N); clamping x_{k+1} moves it by rounding errors only.
-    const double u = uhi >= ulo ? uhi : 0.5 * (ulo + uhi);
+    // x_k ∈ K_k, so the u-interval is not empty up to rounding; its top is finite (bounded by
+    // max K_{k+1}). u is kept as the LP gives it (recomputing it from x_{k+1} − x_k would cost
+    // ~eps·x/(2Δs·u) of relative accuracy, i.e. grow with N); clamping x_{k+1} moves it by
+    // rounding errors only.
+    const double u = LargestU(UInterval(ws->stage, p->x[k]));
     p->u[k] = u;
     p->x[k + 1] = std::clamp(p->x[k] + two_ds * u, p->lo[k + 1], p->hi[k + 1]);
   }

@@ -103,20 +103,31 @@ bool ExtremeX(const HalfPlanes& h, int sign, double* x_out) {
   return false;
 }
 
-void UInterval(const HalfPlanes& h, double x, double* lo, double* hi) {
-  double l = -kInf, u = kInf;
+UBounds UInterval(const HalfPlanes& h, double x) {
+  UBounds b{-kInf, kInf, 0.0, 0.0};
   for (int j = 0; j < h.size(); ++j) {
     const double a = h.alpha(j);
     if (a == 0.0) continue;
     const double v = (h.gamma(j) - h.beta(j) * x) / a;
     if (a > 0.0) {
-      u = std::min(u, v);
-    } else {
-      l = std::max(l, v);
+      if (v < b.hi) {
+        b.hi = v;
+        b.hi_scale = (std::abs(h.gamma(j)) + std::abs(h.beta(j) * x)) / a;
+      }
+    } else if (v > b.lo) {
+      b.lo = v;
+      b.lo_scale = (std::abs(h.gamma(j)) + std::abs(h.beta(j) * x)) / -a;
     }
   }
-  *lo = l;
-  *hi = u;
+  return b;
+}
+
+double LargestU(const UBounds& b) {
+  if (b.hi >= b.lo) return b.hi;
+  if (b.lo - b.hi <= 16.0 * kLpTolerance * (b.lo_scale + b.hi_scale)) {
+    return b.hi_scale <= b.lo_scale ? b.hi : b.lo;
+  }
+  return 0.5 * (b.lo + b.hi);
 }
 
 }  // namespace geodesic::internal

@@ -49,8 +49,21 @@ inline constexpr double kLpTolerance = 1e-14;
 /// polygon is empty or unbounded in that direction of x.
 bool ExtremeX(const HalfPlanes& h, int sign, double* x);
 
-/// The interval [*lo, *hi] of u at fixed x (±infinity when unbounded on a side). Constraints
-/// without u (α = 0) are not checked.
-void UInterval(const HalfPlanes& h, double x, double* lo, double* hi);
+/// The interval of u at fixed x (±infinity when unbounded on a side). Constraints without u
+/// (α = 0) are not checked.
+struct UBounds {
+  double lo = 0.0, hi = 0.0;
+  /// Magnitudes (|γ| + |β·x|)/|α| of the terms of the binding lower and upper bound: their
+  /// rounding errors are ~eps times these. A nearly u-free constraint (α ≈ 0, e.g. q'_i ≈ 0 at a
+  /// joint's turning point) gives a huge scale: its bound on u is then mostly rounding noise.
+  double lo_scale = 0.0, hi_scale = 0.0;
+};
+UBounds UInterval(const HalfPlanes& h, double x);
+
+/// A u in the interval, preferring the largest: hi if lo <= hi. If the interval is empty by no
+/// more than the rounding errors of its bounds (x on the boundary of the polygon), the bound
+/// with the smaller rounding error (the other constraint is then violated only within its own
+/// noise); otherwise the midpoint.
+double LargestU(const UBounds& b);
 
 }  // namespace geodesic::internal
