@@ -22,9 +22,27 @@
 namespace geodesic {
 namespace {
 
-using internal::HalfPlanes;
 using testing::IsOk;
 using testing::Vec;
+
+// Half-planes α·u + β·x <= γ, kept raw for the enumeration.
+struct HalfPlanes {
+  std::vector<double> a, b, g;
+  void Add(double alpha, double beta, double gamma) {
+    a.push_back(alpha);
+    b.push_back(beta);
+    g.push_back(gamma);
+  }
+  int size() const { return static_cast<int>(a.size()); }
+  double alpha(int j) const { return a[j]; }
+  double beta(int j) const { return b[j]; }
+  double gamma(int j) const { return g[j]; }
+  internal::StageLines Lines() const {
+    internal::StageLines lines;
+    for (int j = 0; j < size(); ++j) lines.Add(a[j], b[j], g[j]);
+    return lines;
+  }
+};
 
 struct Brute {
   bool feasible = false;
@@ -76,8 +94,9 @@ TEST(StageLp, ExtremeXMatchesVertexEnumeration) {
     for (int j = 0; j < m; ++j) h.Add(vertical(rng) ? 0.0 : coef(rng), coef(rng), rhs(rng));
     const Brute b = Enumerate(h);
     double xmax = 0.0, xmin = 0.0;
-    const bool has_max = internal::ExtremeX(h, +1, &xmax);
-    const bool has_min = internal::ExtremeX(h, -1, &xmin);
+    const internal::StageLines lines = h.Lines();
+    const bool has_max = internal::ExtremeX(lines, +1, &xmax);
+    const bool has_min = internal::ExtremeX(lines, -1, &xmin);
     if (b.feasible && b.xmax - b.xmin < 1e-7) continue;  // a sliver: either answer is right
     ASSERT_EQ(has_max, b.feasible) << "trial " << trial;
     ASSERT_EQ(has_min, b.feasible) << "trial " << trial;
@@ -89,12 +108,12 @@ TEST(StageLp, ExtremeXMatchesVertexEnumeration) {
     EXPECT_NEAR(xmax, b.xmax, 1e-9) << "trial " << trial;
     EXPECT_NEAR(xmin, b.xmin, 1e-9) << "trial " << trial;
     // At the extremes the u-interval is (almost) a point inside the polygon.
-    internal::UBounds ub = internal::UInterval(h, xmax);
+    internal::UBounds ub = internal::UInterval(lines, xmax);
     EXPECT_LE(ub.lo, ub.hi + 1e-9) << "trial " << trial;
     EXPECT_TRUE(Satisfies(h, internal::LargestU(ub), xmax, 1e-9)) << "trial " << trial;
     // Inside, the interval is exactly where the constraints with u hold.
     const double x = 0.5 * (b.xmin + b.xmax);
-    ub = internal::UInterval(h, x);
+    ub = internal::UInterval(lines, x);
     const double lo = ub.lo, hi = ub.hi;
     ASSERT_LE(lo, hi);
     EXPECT_TRUE(Satisfies(h, lo, x, 1e-12));

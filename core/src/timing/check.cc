@@ -26,7 +26,12 @@ State AtLocal(const PathTimeLaw::Piece& p, double tau) {
 class Accumulator {
  public:
   Accumulator(const KinematicLimits& limits, int intervals, bool jerk, CheckReport* report)
-      : limits_(limits), intervals_(intervals), jerk_(jerk), r_(report) {
+      : limits_(limits),
+        inv_v_(limits.max_velocity.cwiseInverse()),
+        inv_a_(limits.max_acceleration.cwiseInverse()),
+        intervals_(intervals),
+        jerk_(jerk),
+        r_(report) {
     r_->peaks = PeakRatios{};
     r_->peaks.velocity = 0.0;
     r_->peaks.acceleration = 0.0;
@@ -47,18 +52,18 @@ class Accumulator {
            const VectorXd* dddq, const double* sddd, int sddd_count) {
     ++r_->peaks.points;
     ActiveConstraint& act = r_->active[interval];
-    double point_v = 0.0, point_a = 0.0, point_j_curvature = 0.0;
-    for (int i = 0; i < dq.size(); ++i) {
-      const double rv = std::abs(dq[i] * st.sd) / limits_.max_velocity[i];
-      const double ra =
-          std::abs(ddq[i] * st.sd * st.sd + dq[i] * st.sdd) / limits_.max_acceleration[i];
-      Record(rv, i, ConstraintKind::kVelocity, &r_->peaks.velocity, &r_->peaks.velocity_joint,
-             &act);
-      Record(ra, i, ConstraintKind::kAcceleration, &r_->peaks.acceleration,
-             &r_->peaks.acceleration_joint, &act);
-      point_v = std::max(point_v, rv);
-      point_a = std::max(point_a, ra);
-      if (!jerk_) continue;
+    // Velocity and acceleration: the worst joint of each (sd >= 0).
+    Eigen::Index iv = 0, ia = 0;
+    const double point_v = (dq.array().abs() * inv_v_.array()).maxCoeff(&iv) * st.sd;
+    const double point_a =
+        ((ddq.array() * (st.sd * st.sd) + dq.array() * st.sdd).abs() * inv_a_.array())
+            .maxCoeff(&ia);
+    Record(point_v, static_cast<int>(iv), ConstraintKind::kVelocity, &r_->peaks.velocity,
+           &r_->peaks.velocity_joint, &act);
+    Record(point_a, static_cast<int>(ia), ConstraintKind::kAcceleration, &r_->peaks.acceleration,
+           &r_->peaks.acceleration_joint, &act);
+    double point_j_curvature = 0.0;
+    for (int i = 0; jerk_ && i < dq.size(); ++i) {
       const double jmax = limits_.max_jerk[i];
       const double curvature = (*dddq)[i] * st.sd * st.sd * st.sd + 3.0 * ddq[i] * st.sd * st.sdd;
       const bool filter_dominated = std::abs(curvature) <= 0.5 * jmax;
@@ -102,6 +107,7 @@ class Accumulator {
   }
 
   const KinematicLimits& limits_;
+  const Eigen::VectorXd inv_v_, inv_a_;
   int intervals_;
   bool jerk_;
   CheckReport* r_;

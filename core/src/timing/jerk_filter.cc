@@ -61,7 +61,7 @@ constexpr int kMaxJerkIterations = 40;
 // Calibration of τ: at most this many steps per round, until the filter part of the jerk is
 // within kWindowTolerance of its limit; at most kMaxRecalibrations rounds after the first.
 constexpr int kMaxCalibrationSteps = 6;
-constexpr int kMaxRecalibrations = 3;
+constexpr int kMaxRecalibrations = 2;
 constexpr double kWindowTolerance = 0.02;
 // Each tightening overshoots by this fraction so that the iteration does not creep.
 constexpr double kTighteningMargin = 1e-3;
@@ -157,9 +157,14 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
   for (int i = 0; i < grid.n; ++i) {
     tau = std::max(tau, limits.max_acceleration[i] / limits.max_jerk[i]);
   }
+  // While iterating, one interior point per piece; a law is accepted only after the check at the
+  // requested density (every piece boundary and check_points_per_piece interior points).
   CheckSettings settings;
   settings.interior = options.check_points_per_piece;
   settings.jerk = true;
+  CheckSettings sparse = settings;
+  sparse.interior = std::min(1, settings.interior);
+  CheckReport sparse_report;
   VaProfile va;
   PathTimeLaw va_law;
   double offset = 0.0, tau_used = tau;
@@ -208,9 +213,15 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
     }
     FilterTimeLaw(va_law, N, sd_start, sd_end, tau, &result->law, &offset);
     tau_used = tau;
-    GEODESIC_RETURN_IF_ERROR(CheckTimeLaw(path, limits, result->law, N, settings, &result->report));
+    GEODESIC_RETURN_IF_ERROR(CheckTimeLaw(path, limits, result->law, N, sparse, &sparse_report));
     have_law = true;
-    const CheckReport& r = result->report;
+    const CheckReport* check = &sparse_report;
+    if (sparse_report.max_ratio <= 1.0 + kCheckTolerance) {
+      GEODESIC_RETURN_IF_ERROR(
+          CheckTimeLaw(path, limits, result->law, N, settings, &result->report));
+      check = &result->report;
+    }
+    const CheckReport& r = *check;
     const bool within = r.max_ratio <= 1.0 + kCheckTolerance;
     if (within && (!best || result->law.end_time < best->law.end_time)) {
       best = Candidate{result->law, result->report, tau_used};
@@ -291,6 +302,9 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
     have_law = true;
   }
   if (!have_law) return OkStatus();
+  if (!best) {
+    GEODESIC_RETURN_IF_ERROR(CheckTimeLaw(path, limits, result->law, N, settings, &result->report));
+  }
 
   if (result->report.max_ratio > 1.0 && rest_to_rest) {
     const PeakRatios& p = result->report.peaks;

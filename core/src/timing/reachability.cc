@@ -24,32 +24,26 @@ constexpr double kBoundaryTolerance = 1e-12;
 //   u = 0 on coasting intervals.
 // Velocity at s_{k+1} and x_{k+1} >= 0 are implied by K_{k+1} (stage k + 1 imposes them).
 void BuildStage(const PathGrid& grid, const KinematicLimits& limits, const VaRequest& request,
-                int k, double next_lo, double next_hi, HalfPlanes* h) {
+                int k, double next_lo, double next_hi, StageLines* h) {
   const double two_ds = 2.0 * grid.ds;
   const double c0 = request.scale ? (*request.scale)[k] : 1.0;
   const double c1 = request.scale ? (*request.scale)[k + 1] : 1.0;
   h->Clear();
   for (int i = 0; i < grid.n; ++i) {
     const double amax = limits.max_acceleration[i];
-    const double a0 = grid.dq(i, k), b0 = grid.ddq(i, k);
-    if (a0 != 0.0 || b0 != 0.0) {
-      h->Add(a0, b0, c0 * amax);
-      h->Add(-a0, -b0, c0 * amax);
-    }
+    h->AddBand(grid.dq(i, k), grid.ddq(i, k), c0 * amax);
     const double b1 = grid.ddq(i, k + 1);
-    const double a1 = grid.dq(i, k + 1) + two_ds * b1;
-    if (a1 != 0.0 || b1 != 0.0) {
-      h->Add(a1, b1, c1 * amax);
-      h->Add(-a1, -b1, c1 * amax);
-    }
+    h->AddBand(grid.dq(i, k + 1) + two_ds * b1, b1, c1 * amax);
   }
-  h->Add(0.0, 1.0, c0 * grid.speed_cap[k]);
-  h->Add(0.0, -1.0, 0.0);
-  h->Add(two_ds, 1.0, next_hi);
-  h->Add(-two_ds, -1.0, -next_lo);
+  h->AddXMax(c0 * grid.speed_cap[k]);
+  h->AddXMin(0.0);
+  // next_lo <= x + 2Δs·u <= next_hi.
+  const double r = 1.0 / two_ds;
+  h->AddUpper(next_hi * r, -r);
+  h->AddLower(next_lo * r, -r);
   if (k < request.coast_start || k >= grid.intervals - request.coast_end) {
-    h->Add(1.0, 0.0, 0.0);
-    h->Add(-1.0, 0.0, 0.0);
+    h->AddUpper(0.0, 0.0);
+    h->AddLower(0.0, 0.0);
   }
 }
 

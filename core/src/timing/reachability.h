@@ -71,7 +71,7 @@ struct VaProfile {
 
 /// Per-thread scratch.
 struct VaWorkspace {
-  HalfPlanes stage;
+  StageLines stage;
 };
 
 /// Solves the problem: backward pass, then forward pass. On failure only status, failed_stage
