@@ -1,7 +1,9 @@
-// Time-optimal path parameterization (TOPP-RA with the interpolation discretization): closed
-// forms on joint-space lines, limits on a dense resampling with the stated error bound between
-// grid points, the path left unchanged, the first-order convergence of the duration, bang-bang
-// structure, a brute-force check of optimality, infeasible boundary speeds and bad input.
+// Time-optimal path parameterization under velocity and acceleration limits (TOPP-RA with the
+// interpolation discretization): closed forms on joint-space lines, limits on a dense resampling
+// within the stated error bound between grid points, the path left unchanged, first-order
+// convergence of the duration, bang-bang structure, infeasible boundary speeds, bad input and
+// sampling errors. Jerk limits: test_time_optimal_jerk.cc; brute-force optimality checks:
+// test_time_optimal_brute_force.cc.
 
 #include <algorithm>
 #include <cmath>
@@ -14,102 +16,25 @@
 #include <gtest/gtest.h>
 
 #include "core/test_util.h"
-#include "core/time_optimal_paths.h"
+#include "core/time_optimal_test_util.h"
 #include "geodesic/time_optimal.h"
 
 namespace geodesic {
 namespace {
 
 using testing::AnalyticPath;
+using testing::FitOrder;
 using testing::IsErrorWithField;
 using testing::IsOk;
+using testing::Limits;
+using testing::LineCase;
+using testing::LineDuration;
+using testing::LineDurationDiscrete;
+using testing::LineErrorBound;
+using testing::Options;
+using testing::SevenJointLimits;
 using testing::Vec;
-
-KinematicLimits Limits(const VectorXd& v, const VectorXd& a, const VectorXd& j = VectorXd()) {
-  KinematicLimits l;
-  l.max_velocity = v;
-  l.max_acceleration = a;
-  l.max_jerk = j;
-  return l;
-}
-
-TimeOptimalOptions Options(int intervals, double start = 0.0, double end = 0.0) {
-  TimeOptimalOptions o;
-  o.grid_intervals = intervals;
-  o.start_path_speed = start;
-  o.end_path_speed = end;
-  return o;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Straight lines in closed form.
-//
-// Along q0 + s·Δ, q' = Δ and q'' = 0, so the limits become s-independent bounds on the path
-// parameter: ṡ <= ṡmax = min_i v_i/|Δ_i| and |s̈| <= U = min_i a_i/|Δ_i| (the slowest joint's
-// ratio decides). In x = ṡ², a constant s̈ = ±U is a line of slope ±2U, so the optimum is
-// x*(s) = min(x0 + 2Us, X, x1 + 2U(1 − s)) with X = ṡmax²: accelerate, cruise, brake
-// (trapezoid), or, when the two ramps meet below X at x_peak = (x0 + x1 + 2U)/2, accelerate and
-// brake (triangle). Its duration:
-//   triangle:  T = (2ṡp − ṡ0 − ṡ1)/U with ṡp = √x_peak;
-//   trapezoid: T = (2ṡmax − ṡ0 − ṡ1)/U + (1 − s_a − s_d)/ṡmax, s_a = (X − x0)/2U,
-//              s_d = (X − x1)/2U.
-struct LineCase {
-  double X, U, x0, x1;
-};
-
-double LineDuration(const LineCase& c) {
-  const double x_peak = 0.5 * (c.x0 + c.x1 + 2.0 * c.U);
-  const double sd0 = std::sqrt(c.x0), sd1 = std::sqrt(c.x1);
-  if (x_peak <= c.X) return (2.0 * std::sqrt(x_peak) - sd0 - sd1) / c.U;
-  const double vmax = std::sqrt(c.X);
-  const double s_a = (c.X - c.x0) / (2.0 * c.U), s_d = (c.X - c.x1) / (2.0 * c.U);
-  return (2.0 * vmax - sd0 - sd1) / c.U + (1.0 - s_a - s_d) / vmax;
-}
-
-double LineX(const LineCase& c, double s) {
-  return std::min({c.x0 + 2.0 * c.U * s, c.X, c.x1 + 2.0 * c.U * (1.0 - s)});
-}
-
-// The discrete model on N intervals: the backward pass gives K_k = [0, min(X, x1 + 2U(1 − s_k))]
-// and the greedy forward pass x_{k+1} = min(x_k + 2UΔs, max K_{k+1}), i.e. x_k = x*(s_k) exactly;
-// between grid points ṡ² is linear (constant s̈), so Δt_k = 2Δs/(ṡ_k + ṡ_{k+1}).
-double LineDurationDiscrete(const LineCase& c, int N) {
-  double t = 0.0;
-  for (int k = 0; k < N; ++k) {
-    t += 2.0 / N /
-         (std::sqrt(LineX(c, static_cast<double>(k) / N)) +
-          std::sqrt(LineX(c, static_cast<double>(k + 1) / N)));
-  }
-  return t;
-}
-
-// Bound on T_N − T*: on an interval containing a kink of x*, the chord x_lin lies below x* by at
-// most D (the gap at the kink), and 1/√a − 1/√b <= (b − a)/(2a^1.5) for 0 < a <= b, so the
-// interval takes at most Δs·D/(2 m^1.5) longer (m = min(x_k, x_{k+1}) <= x_lin). Elsewhere x* is
-// linear and the chord exact. Infinite when a kink falls into an interval that touches x = 0.
-double LineErrorBound(const LineCase& c, int N) {
-  std::vector<double> kinks;
-  const double x_peak = 0.5 * (c.x0 + c.x1 + 2.0 * c.U);
-  if (x_peak <= c.X) {
-    kinks.push_back((c.x1 - c.x0 + 2.0 * c.U) / (4.0 * c.U));
-  } else {
-    kinks.push_back((c.X - c.x0) / (2.0 * c.U));
-    kinks.push_back(1.0 - (c.X - c.x1) / (2.0 * c.U));
-  }
-  double bound = 0.0;
-  for (double kink : kinks) {
-    const int k = std::min(N - 1, static_cast<int>(std::floor(kink * N)));
-    const double sa = static_cast<double>(k) / N, sb = static_cast<double>(k + 1) / N;
-    const double xa = LineX(c, sa), xb = LineX(c, sb);
-    const double chord = xa + (xb - xa) * (kink - sa) * N;
-    const double gap = LineX(c, kink) - chord;
-    const double m = std::min(xa, xb);
-    if (gap <= 0.0) continue;
-    if (!(m > 0.0)) return std::numeric_limits<double>::infinity();
-    bound += gap / N / (2.0 * std::pow(m, 1.5));
-  }
-  return bound;
-}
+using testing::WithoutJerk;
 
 struct LineSetup {
   const char* name;
@@ -341,16 +266,6 @@ double WorstGridPointRatio(const AnalyticPath& path, const KinematicLimits& limi
   return worst;
 }
 
-KinematicLimits SevenJointLimits() {
-  return Limits(Vec({1.5, 1.2, 1.8, 1.0, 2.0, 1.6, 1.3}), Vec({4.0, 3.0, 5.0, 2.5, 6.0, 4.5, 3.5}),
-                Vec({30.0, 25.0, 40.0, 20.0, 50.0, 35.0, 30.0}));
-}
-
-KinematicLimits WithoutJerk(KinematicLimits l) {
-  l.max_jerk.resize(0);
-  return l;
-}
-
 TEST(TimeOptimalLimits, SevenJointPathIsWithinLimitsOnADenseResampling) {
   const auto path = testing::RandomTrigPath(7, 3, 20261213);
   const KinematicLimits limits = WithoutJerk(SevenJointLimits());
@@ -371,22 +286,6 @@ TEST(TimeOptimalLimits, SevenJointPathIsWithinLimitsOnADenseResampling) {
     EXPECT_NEAR(r->peaks.velocity - 1.0, e.velocity, 0.1 * std::abs(e.velocity) + 1e-9);
     EXPECT_NEAR(r->peaks.acceleration - 1.0, e.acceleration, 0.1 * std::abs(e.acceleration) + 1e-9);
   }
-}
-
-double FitOrder(const std::vector<int>& sizes, const std::vector<double>& errors) {
-  const int m = static_cast<int>(sizes.size());
-  double mh = 0, me = 0;
-  for (int i = 0; i < m; ++i) {
-    mh += std::log(1.0 / sizes[i]) / m;
-    me += std::log(errors[i]) / m;
-  }
-  double num = 0, den = 0;
-  for (int i = 0; i < m; ++i) {
-    const double dh = std::log(1.0 / sizes[i]) - mh;
-    num += dh * (std::log(errors[i]) - me);
-    den += dh * dh;
-  }
-  return num / den;
 }
 
 TEST(TimeOptimalLimits, ExcessBetweenGridPointsIsSecondOrder) {
@@ -492,146 +391,6 @@ TEST(TimeOptimalStructure, SomeLimitIsActiveAlmostEverywhere) {
             << ", none " << none << "; profile maxima " << maxima << "\n";
   EXPECT_LE(none, maxima);
   EXPECT_GT(velocity + acceleration, 0.95 * N);
-}
-
-// ---------------------------------------------------------------------------------------------
-// Jerk limits.
-
-// On a line the jerk-limited optimum is the 7-segment profile: in s, with ṡ <= ṡmax,
-// |s̈| <= U = min_i a_i/|Δ_i| and |s⃛| <= Js = min_i j_i/|Δ_i|, when both ṡmax and U are reached
-// (ṡmax/U >= U/Js, and a cruise phase remains), rest to rest: T = 1/ṡmax + ṡmax/U + U/Js, i.e.
-// the trapezoid's duration plus U/Js. The filter reproduces it exactly with τ = U/Js.
-TEST(TimeOptimalJerk, StraightLineGivesTheSevenSegmentOptimum) {
-  const VectorXd delta = Vec({1.0, -0.5, 0.8});
-  // ṡmax = 0.31/0.5 = 0.62 (joint 1), U = 2/1 = 2 (joint 0), Js = min(40/1, 10/0.5, 30/0.8) = 20
-  // (joint 1): τ = 0.1 s <= ṡmax/U = 0.31 s. The first window, max a_i/j_i = 0.2 s, is too long.
-  const KinematicLimits limits =
-      Limits(Vec({1.0, 0.31, 1.0}), Vec({2.0, 2.0, 2.0}), Vec({40.0, 10.0, 30.0}));
-  const double sdmax = 0.62, U = 2.0, Js = 20.0;
-  const double exact = 1.0 / sdmax + sdmax / U + U / Js;
-  const auto path = testing::LinePath(Vec({0.1, 0.2, -0.3}), delta);
-  LineCase c{sdmax * sdmax, U, 0.0, 0.0};
-  for (int N : {100, 1000, 10000}) {
-    SCOPED_TRACE("N = " + std::to_string(N));
-    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(N));
-    ASSERT_THAT(r, IsOk());
-    ASSERT_EQ(r->outcome, TimeOptimalOutcome::kJerkLimited) << r->message;
-    std::cout << r->message << "\n";
-    EXPECT_NEAR(r->filter_window, U / Js, 1e-12);
-    EXPECT_NEAR(r->time_stretch, 1.0, 1e-12);
-    // The velocity/acceleration optimum on the grid plus τ, and the continuous optimum within
-    // the line's discretization bound.
-    EXPECT_NEAR(r->duration, LineDurationDiscrete(c, N) + U / Js, 1e-15 * N * exact);
-    EXPECT_GE(r->duration, exact - 1e-15 * N * exact);
-    EXPECT_LE(r->duration - exact, LineErrorBound(c, N) + 1e-15 * N * exact);
-    EXPECT_NEAR(r->jerk_slowdown, r->duration / r->optimal_duration, 1e-15);
-    // All three limits are reached, none exceeded.
-    EXPECT_NEAR(r->peaks.velocity, 1.0, 1e-9);
-    EXPECT_NEAR(r->peaks.acceleration, 1.0, 1e-9);
-    EXPECT_NEAR(r->peaks.jerk, 1.0, 1e-9);
-    EXPECT_EQ(r->peaks.jerk_joint, 1);
-  }
-}
-
-struct JerkExcess {
-  double velocity = -1.0, acceleration = -1.0, jerk = -1.0;  ///< max ratio − 1
-  double jerk_fd = -1.0;  ///< max |q̈(t + h) − q̈(t)|/(h·j) − 1 (mean-value bound on the jerk)
-  double accel_fd = -1.0;  ///< max |q̇(t + h) − q̇(t)|/(h·a) − 1
-};
-
-// The jerk-limited trajectory on `per_interval` × N uniform times, with q⃛ from the samples and
-// independently from differences of q̈ and q̇ between consecutive samples (by the mean value
-// theorem these are averages of q⃛ and q̈, so they cannot exceed the limits if the limits hold
-// everywhere; they also check that q̈ is continuous).
-JerkExcess CheckJerkDense(const KinematicLimits& limits, const TimeOptimalTrajectory& r,
-                          int per_interval) {
-  JerkExcess e;
-  const long count = per_interval * static_cast<long>(r.grid.size() - 1);
-  std::vector<double> times;
-  for (long i = 0; i <= count; ++i) {
-    times.push_back(r.duration * static_cast<double>(i) / static_cast<double>(count));
-  }
-  const StatusOr<std::vector<TimeOptimalSample>> samples = r.SampleAt(times);
-  EXPECT_THAT(samples, IsOk());
-  if (!samples.ok()) return e;
-  const int n = static_cast<int>(limits.max_velocity.size());
-  for (size_t k = 0; k < samples->size(); ++k) {
-    const TimeOptimalSample& x = (*samples)[k];
-    for (int i = 0; i < n; ++i) {
-      e.velocity = std::max(e.velocity, std::abs(x.qd[i]) / limits.max_velocity[i] - 1.0);
-      e.acceleration =
-          std::max(e.acceleration, std::abs(x.qdd[i]) / limits.max_acceleration[i] - 1.0);
-      e.jerk = std::max(e.jerk, std::abs(x.qddd[i]) / limits.max_jerk[i] - 1.0);
-      if (k == 0) continue;
-      const TimeOptimalSample& y = (*samples)[k - 1];
-      const double h = x.t - y.t;
-      e.jerk_fd = std::max(e.jerk_fd, std::abs(x.qdd[i] - y.qdd[i]) / h / limits.max_jerk[i] - 1);
-      e.accel_fd =
-          std::max(e.accel_fd, std::abs(x.qd[i] - y.qd[i]) / h / limits.max_acceleration[i] - 1);
-    }
-  }
-  return e;
-}
-
-TEST(TimeOptimalJerk, SevenJointPathIsWithinAllLimits) {
-  for (std::uint64_t seed : {20261213u, 3u, 4u}) {
-    const auto path = testing::RandomTrigPath(7, 3, seed);
-    const KinematicLimits limits = SevenJointLimits();
-    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(1000));
-    ASSERT_THAT(r, IsOk());
-    ASSERT_EQ(r->outcome, TimeOptimalOutcome::kJerkLimited) << r->message;
-    std::cout << r->message << "\n";
-    EXPECT_LE(r->peaks.velocity, 1.0 + 1e-9);
-    EXPECT_LE(r->peaks.acceleration, 1.0 + 1e-9);
-    EXPECT_LE(r->peaks.jerk, 1.0 + 1e-9);
-    const JerkExcess e = CheckJerkDense(limits, *r, 20);
-    std::cout << "dense excess: velocity " << e.velocity << ", acceleration " << e.acceleration
-              << ", jerk " << e.jerk << "; from differences: acceleration " << e.accel_fd
-              << ", jerk " << e.jerk_fd << "\n";
-    EXPECT_LE(e.velocity, 1e-6);
-    EXPECT_LE(e.acceleration, 1e-6);
-    EXPECT_LE(e.jerk, 1e-6);
-    EXPECT_LE(e.jerk_fd, 1e-6);
-    EXPECT_LE(e.accel_fd, 1e-6);
-    EXPECT_NEAR(r->jerk_slowdown, r->duration / r->optimal_duration, 1e-15);
-    EXPECT_GT(r->jerk_slowdown, 1.0);
-  }
-}
-
-TEST(TimeOptimalJerk, TighterJerkIsSlower) {
-  const auto path = testing::RandomTrigPath(7, 3, 20261213);
-  double previous = 0.0;
-  for (double factor : {4.0, 1.0, 0.25, 0.0625}) {
-    KinematicLimits limits = SevenJointLimits();
-    limits.max_jerk *= factor;
-    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(1000));
-    ASSERT_THAT(r, IsOk());
-    ASSERT_EQ(r->outcome, TimeOptimalOutcome::kJerkLimited) << r->message;
-    std::cout << "jerk x" << factor << ": " << r->message << "\n";
-    EXPECT_GT(r->duration, previous);
-    EXPECT_LE(r->peaks.jerk, 1.0 + 1e-9);
-    previous = r->duration;
-  }
-}
-
-TEST(TimeOptimalJerk, MovingBoundariesKeepTheirSpeedsAndStartWithoutAcceleration) {
-  const auto path = testing::RandomTrigPath(7, 3, 20261213);
-  const KinematicLimits limits = SevenJointLimits();
-  const StatusOr<TimeOptimalTrajectory> r =
-      TimeOptimalScaling(path, limits, Options(1000, 0.2, 0.3));
-  ASSERT_THAT(r, IsOk());
-  ASSERT_EQ(r->outcome, TimeOptimalOutcome::kJerkLimited) << r->message;
-  std::cout << r->message << "\n";
-  const StatusOr<std::vector<TimeOptimalSample>> ends = r->SampleAt({0.0, r->duration});
-  ASSERT_THAT(ends, IsOk());
-  EXPECT_EQ((*ends)[0].s, 0.0);
-  EXPECT_NEAR((*ends)[0].sd, 0.2, 1e-12);
-  EXPECT_NEAR((*ends)[0].sdd, 0.0, 1e-9);
-  EXPECT_NEAR((*ends)[1].s, 1.0, 1e-12);
-  EXPECT_NEAR((*ends)[1].sd, 0.3, 1e-12);
-  EXPECT_NEAR((*ends)[1].sdd, 0.0, 1e-9);
-  const JerkExcess e = CheckJerkDense(limits, *r, 20);
-  EXPECT_LE(std::max({e.velocity, e.acceleration, e.jerk, e.jerk_fd}), 1e-6);
 }
 
 // ---------------------------------------------------------------------------------------------

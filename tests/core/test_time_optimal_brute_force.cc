@@ -16,7 +16,7 @@
 
 #include "../../core/src/timing/stage_lp.h"
 #include "core/test_util.h"
-#include "core/time_optimal_paths.h"
+#include "core/time_optimal_test_util.h"
 #include "geodesic/time_optimal.h"
 
 namespace geodesic {

@@ -9,6 +9,14 @@
 // two variables (u = s̈, x = ṡ²), solved here in closed form, without an LP solver. Constraints
 // use the paper's first-order *interpolation* discretization; see TimeOptimalOptions for the
 // accuracy this gives. Jerk limits: see TimeOptimalScaling.
+//
+// Why reachability rather than numerical integration of the phase plane (Kunz & Stilman, RSS
+// 2012, the method in MoveIt): it has no switch points to find and no integration to stop at
+// events (the fragile part near singular and tangent points of the maximum-velocity curve), its
+// cost is exactly linear in the grid, every step is a closed-form LP whose answer is admissible by
+// construction (an infeasible boundary speed shows as an empty controllable set), and it applies
+// unchanged to any per-joint box limits. Its price, a first-order duration error in Δs, is
+// 1e-3 relative at the default grid.
 
 #include <limits>
 #include <memory>
@@ -59,13 +67,22 @@ struct KinematicLimits {
 /// Discretization and boundary conditions.
 ///
 /// Accuracy of the interpolation discretization (stated here, shown in
-/// tests/core/test_time_optimal.cc): every constraint holds exactly (to rounding, relative
-/// 1e-12) at every grid point, for both one-sided path accelerations; between grid points the
-/// time law has constant s̈, so ṡ² is linear in s, and a constraint can exceed its limit by at
-/// most Δs²/8 · max|d²f/ds²| (f the constrained quantity, Δs = 1/grid_intervals), i.e. O(Δs²).
-/// The duration converges at first order, T(Δs) − T* = O(Δs) (a piecewise-constant s̈ cannot follow
-/// an active limit whose s̈ varies along s; on straight joint-space lines the limits do not vary
-/// and the error is O(Δs²), from the at most 2 grid intervals containing a switch).
+/// tests/core/test_time_optimal.cc):
+///  - every limit holds to rounding (relative ~1e-12) at every grid point, for both one-sided
+///    path accelerations;
+///  - between grid points the time law has constant s̈, so ṡ² is linear in s, and a limited
+///    quantity f can exceed its limit by at most Δs²/8·max|d²f/ds²| (Δs = 1/grid_intervals):
+///    O(Δs²), e.g. ~1e-5 relative at N = 1000 on a 7-joint path with three harmonics; the
+///    result's `peaks` show the excess actually found;
+///  - the duration converges at first order, T(Δs) − T* = O(Δs): a piecewise-constant s̈ cannot
+///    follow an active limit whose s̈ varies along s. On straight joint-space lines the limits do
+///    not vary and the error is O(Δs²), from the at most 2 grid intervals containing a switch.
+/// The greedy forward pass (TOPP-RA's Algorithm 1) is optimal for the discretized problem when
+/// the largest speed reachable at s_{k+1} grows with the speed at s_k, i.e. 2Δs·|q''_i/q'_i| <= 1
+/// for the binding joint. Close to a joint's turning point (q'_i -> 0) on a coarse grid this can
+/// fail locally; the profile stays within the limits and is slower than the discrete optimum by
+/// a local O(Δs) amount (0.9% on a circle with 16 intervals; tests/core/
+/// test_time_optimal_brute_force.cc).
 struct TimeOptimalOptions {
   int grid_intervals = 1000;  ///< N: intervals of the uniform s-grid, in [2, kMaxGridIntervals]
   static constexpr int kMaxGridIntervals = 1'000'000;
@@ -175,7 +192,10 @@ struct TimeOptimalTrajectory {
   std::vector<double> grid;
   std::vector<double> path_speed;
   std::vector<double> path_acceleration;
-  /// Per grid interval (N entries), measured on the delivered trajectory.
+  /// Per grid interval (N entries), measured on the delivered trajectory at the checked points
+  /// in the interval (for the velocity/acceleration optimum: both one-sided values at its ends,
+  /// where the binding limit holds with equality; with jerk limits the refinement's margins
+  /// usually leave the curved parts below 1 − kActiveTolerance).
   std::vector<ActiveConstraint> active;
   PeakRatios peaks;  ///< of the delivered trajectory
 
@@ -202,28 +222,39 @@ struct TimeOptimalTrajectory {
 /// Computes the fastest time law along `path` within `limits` (time-optimal on the s-grid for
 /// velocity and acceleration limits; see TimeOptimalOptions for the discretization error).
 ///
-/// Jerk limits (limits.max_jerk not empty): the velocity/acceleration optimum's path
-/// acceleration s̈(t) is averaged over a moving window of τ seconds (a FIR filter; Biagiotti &
-/// Melchiorri, "FIR filters for online trajectory planning with time- and frequency-domain
-/// specifications", Control Eng. Practice 20(12), 2012). The averaged s(t) is C² with
-/// s⃛ = (s̈(t + τ/2) − s̈(t − τ/2))/τ bounded; on a straight joint-space line it is exactly the
-/// time-optimal 7-segment jerk-limited profile when the acceleration phase lasts at least τ.
-/// τ is set so the worst jerk meets its limit; where averaging along a curved path pushes
-/// velocity, acceleration or the curvature part of the jerk over a limit, the limits of the
-/// underlying optimum are tightened locally and the whole is recomputed (at most 30 times).
-/// Rest-to-rest trajectories then get a final uniform time stretch λ (exact: q̇, q̈, q⃛ scale by
-/// 1/λ, 1/λ², 1/λ³) that brings every checked point within the limits. With non-zero boundary
-/// speeds the trajectory begins and ends by coasting (s̈ = 0) for τ/2, and no stretch is
-/// possible (it would change the boundary speeds): kJerkLimitNotMet if the iteration does not
-/// end within the limits. Jerk-limited trajectories start and end with s̈ = 0.
+/// Jerk limits (limits.max_jerk not empty) make the problem third order and non-convex; this
+/// answer is sound but not optimal, and reports its cost as jerk_slowdown = duration /
+/// optimal_duration. The velocity/acceleration optimum's path acceleration s̈(t) is averaged over
+/// a moving window of τ seconds (a FIR filter; L. Biagiotti and C. Melchiorri, "FIR filters for
+/// online trajectory planning with time- and frequency-domain specifications", Control
+/// Engineering Practice 20(12), 2012): s(t) becomes C² with s⃛ = (s̈(t + τ/2) − s̈(t − τ/2))/τ,
+/// piecewise constant. On a straight joint-space line this is exactly the time-optimal
+/// 7-segment jerk-limited profile when the acceleration phase lasts at least τ; on a curved path
+/// the averaging can push velocity, acceleration or the path-curvature part of the jerk
+/// (q'''ṡ³ + 3q''ṡs̈) over a limit. A refinement (at most 40 passes) alternates between setting τ
+/// so that the filter part q'·s⃛ of the jerk meets its limit (damped, in both directions) and
+/// slowing the underlying optimum down locally (its limits scaled at the grid points whose
+/// window contributed to an excess); it keeps the fastest law that passes the dense check at
+/// every piece boundary (both one-sided s̈ and s⃛) and check_points_per_piece interior points.
+/// Rest-to-rest laws that still exceed a limit get a final uniform time stretch λ (exact: q̇, q̈,
+/// q⃛ scale by 1/λ, 1/λ², 1/λ³; reported as time_stretch). Guarantee: at every checked point all
+/// limits hold to 1e-9 relative; between checked points the excess is O(h²) in their spacing h.
+/// With non-zero boundary speeds the law begins and ends by coasting (s̈ = 0) for τ/2 at the
+/// boundary speed, and no stretch is possible (it would change the boundary speeds):
+/// kJerkLimitNotMet when the coasting itself breaks a limit or the refinement does not end within
+/// the limits. Jerk-limited laws start and end with s̈ = 0. q''' comes from
+/// GeometricPath::EvaluateThirdDerivative or central differences of q''.
 ///
 /// Errors (Status): kInvalidArgument for a null path ("path"), dim() < 1 ("path"), and the
-/// fields of KinematicLimits::Validate and TimeOptimalOptions::Validate; kFailedPrecondition
-/// ("path") when the path returns a non-finite derivative. Infeasible boundary speeds are not
-/// errors: they are outcomes, with no trajectory.
+/// fields of KinematicLimits::Validate and TimeOptimalOptions::Validate; kResourceExhausted for
+/// grid_intervals above the cap; kFailedPrecondition ("path") when the path returns a non-finite
+/// derivative. Infeasible boundary speeds are not errors: they are outcomes, without a
+/// trajectory.
 ///
-/// Cost: O(N·n) (plus, with jerk limits, a few passes of path evaluations at ~2N·
-/// (check_points_per_piece + 1) points per iteration). Thread-safe; no shared state.
+/// Cost: O(N·n) time and memory: N + 1 path evaluations for the grid and N·check_points_per_piece
+/// for the check; 0.44 ms for n = 7, N = 1000 on one core (tests/bench/bench_time_optimal.cc).
+/// With jerk limits, each refinement pass costs about as much again plus ~4N path evaluations
+/// (with q'''); typically 10–25 passes. Thread-safe; no shared state.
 StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
                                                    const KinematicLimits& limits,
                                                    const TimeOptimalOptions& options);
