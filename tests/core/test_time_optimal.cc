@@ -540,6 +540,52 @@ TEST(TimeOptimalBadInput, NamesTheOffendingField) {
   EXPECT_THAT(TimeOptimalScaling(path, good, Options(2)), IsOk());
 }
 
+// Limits at the ends of the double range give finite answers or errors naming the field, never
+// NaN, infinity or a crash.
+TEST(TimeOptimalBadInput, ExtremeLimitsGiveFiniteAnswersOrNamedErrors) {
+  const auto path = testing::RandomTrigPath(3, 2, 17);
+  const VectorXd one = Vec({1.0, 1.0, 1.0});
+  // Huge velocity limits: acceleration-limited, the same as with merely large ones.
+  const StatusOr<TimeOptimalTrajectory> huge =
+      TimeOptimalScaling(path, Limits(1e200 * one, one), Options(200));
+  const StatusOr<TimeOptimalTrajectory> large =
+      TimeOptimalScaling(path, Limits(1e6 * one, one), Options(200));
+  ASSERT_THAT(huge, IsOk());
+  ASSERT_THAT(large, IsOk());
+  EXPECT_EQ(huge->outcome, TimeOptimalOutcome::kOptimal) << huge->message;
+  EXPECT_DOUBLE_EQ(huge->duration, large->duration);
+  // Tiny ones: ṡ² underflows.
+  EXPECT_THAT(TimeOptimalScaling(path, Limits(1e-200 * one, one), Options(200)),
+              IsErrorWithField(StatusCode::kInvalidArgument, "max_velocity"));
+  // Tiny accelerations: finite (if absurd) durations, or the named error.
+  for (double a : {1e-30, 1e-300}) {
+    const StatusOr<TimeOptimalTrajectory> r =
+        TimeOptimalScaling(path, Limits(one, a * one), Options(200));
+    if (r.ok()) {
+      EXPECT_TRUE(std::isfinite(r->duration)) << a;
+    } else {
+      EXPECT_THAT(r, IsErrorWithField(StatusCode::kInvalidArgument, "max_acceleration")) << a;
+    }
+  }
+  // Jerk limits far above and far below the others.
+  for (double j : {1e300, 1e-6}) {
+    const StatusOr<TimeOptimalTrajectory> r =
+        TimeOptimalScaling(path, Limits(one, one, j * one), Options(200));
+    ASSERT_THAT(r, IsOk());
+    ASSERT_EQ(r->outcome, TimeOptimalOutcome::kJerkLimited) << r->message;
+    EXPECT_TRUE(std::isfinite(r->duration));
+    EXPECT_GE(r->jerk_slowdown, 1.0);
+    EXPECT_LE(r->peaks.jerk, 1.0 + 1e-9);
+    EXPECT_LE(r->peaks.acceleration, 1.0 + 1e-9);
+    const StatusOr<std::vector<TimeOptimalSample>> samples = r->Sample(Sampling::Count(101));
+    ASSERT_THAT(samples, IsOk());
+    for (const TimeOptimalSample& x : *samples) {
+      ASSERT_TRUE(x.qd.allFinite() && x.qdd.allFinite() && x.qddd.allFinite());
+    }
+    std::cout << "j = " << j << ": " << r->message << "\n";
+  }
+}
+
 TEST(TimeOptimalOptions, DefaultsAreValid) { EXPECT_THAT(TimeOptimalOptions().Validate(), IsOk()); }
 
 // A path whose derivatives are not finite somewhere is a failed precondition, not a crash.

@@ -200,9 +200,11 @@ struct TimeOptimalTrajectory {
   PeakRatios peaks;  ///< of the delivered trajectory
 
   /// Jerk limits only: the moving-average window τ (s) of the path acceleration (0 otherwise),
-  /// the refinement iterations used, and the final uniform time stretch λ >= 1 (1 otherwise).
+  /// the refinement passes used, the factor β <= 1 on the acceleration limits of the filtered
+  /// optimum (1 otherwise), and the final uniform time stretch λ >= 1 (1 otherwise).
   double filter_window = 0.0;
   int jerk_iterations = 0;
+  double acceleration_scale = 1.0;
   double time_stretch = 1.0;
 
   PathTimeLaw time_law;   ///< the delivered s(t)
@@ -236,6 +238,10 @@ struct TimeOptimalTrajectory {
 /// slowing the underlying optimum down locally (its limits scaled at the grid points whose
 /// window contributed to an excess); it keeps the fastest law that passes the dense check at
 /// every piece boundary (both one-sided s̈ and s⃛) and check_points_per_piece interior points.
+/// When τ comes out longer than half the motion (jerk limits small against the acceleration
+/// limits), the jerk, not the acceleration, sets the pace: the whole is repeated with the
+/// acceleration limits of the underlying optimum lowered by β = (T/2τ)^(2/3) (the optimum of
+/// T/√β + βτ), at most three times, keeping the fastest (acceleration_scale).
 /// Rest-to-rest laws that still exceed a limit get a final uniform time stretch λ (exact: q̇, q̈,
 /// q⃛ scale by 1/λ, 1/λ², 1/λ³; reported as time_stretch). Guarantee: at every checked point all
 /// limits hold to 1e-9 relative; between checked points the excess is O(h²) in their spacing h.

@@ -63,6 +63,8 @@ constexpr int kMaxJerkIterations = 40;
 constexpr int kMaxCalibrationSteps = 6;
 constexpr int kMaxRecalibrations = 2;
 constexpr double kWindowTolerance = 0.02;
+// Steps of the global acceleration scale (SolveJerkLimited).
+constexpr int kMaxAccelerationSteps = 3;
 // Each tightening overshoots by this fraction so that the iteration does not creep.
 constexpr double kTighteningMargin = 1e-3;
 
@@ -90,10 +92,10 @@ void FilterTimeLaw(const PathTimeLaw& va, int intervals, double sd_start, double
   const double T = va.end_time, half = 0.5 * tau;
   const double t_start = sd_start > 0.0 ? 0.0 : -half;
   const double t_end = sd_end > 0.0 ? T : T + half;
-  const double eps = 1e-13 * (T + tau);
   auto knot = [&](int k) { return k < N ? va.pieces[k].t0 : T; };
 
-  // Breakpoints: the merged knots shifted by ∓τ/2, inside (t_start, t_end).
+  // Breakpoints: the merged knots shifted by ∓τ/2, inside (t_start, t_end). Close ones are kept
+  // (only exact duplicates go): merging them would drop the s̈ ramps of a tiny window.
   std::vector<double> b;
   b.reserve(2 * N + 4);
   b.push_back(t_start);
@@ -108,7 +110,7 @@ void FilterTimeLaw(const PathTimeLaw& va, int intervals, double sd_start, double
       t = tb;
       ++ib;
     }
-    if (t > b.back() + eps && t < t_end - eps) b.push_back(t);
+    if (t > b.back() && t < t_end) b.push_back(t);
   }
   b.push_back(t_end);
 
@@ -145,17 +147,23 @@ void StretchTimeLaw(double lambda, PathTimeLaw* law) {
   law->end_time *= lambda;
 }
 
-Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits,
-                        const TimeOptimalOptions& options, const PathGrid& grid, double x_start,
-                        double x_end, VaWorkspace* ws, JerkResult* result) {
+namespace {
+
+// One refinement with the acceleration limits of the underlying optimum scaled by beta <= 1
+// (the checks use the true limits).
+Status Refine(const GeometricPath& path, const KinematicLimits& limits, double beta,
+              const TimeOptimalOptions& options, const PathGrid& grid, double x_start, double x_end,
+              VaWorkspace* ws, JerkResult* result) {
   const int N = grid.intervals;
   const double sd_start = std::sqrt(x_start), sd_end = std::sqrt(x_end);
   const bool rest_to_rest = x_start == 0.0 && x_end == 0.0;
+  KinematicLimits va_limits = limits;
+  va_limits.max_acceleration *= beta;
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(N + 1);
   // A first window: the time to ramp each joint's acceleration limit at its jerk limit.
   double tau = 0.0;
   for (int i = 0; i < grid.n; ++i) {
-    tau = std::max(tau, limits.max_acceleration[i] / limits.max_jerk[i]);
+    tau = std::max(tau, va_limits.max_acceleration[i] / limits.max_jerk[i]);
   }
   // While iterating, one interior point per piece; a law is accepted only after the check at the
   // requested density (every piece boundary and check_points_per_piece interior points).
@@ -196,7 +204,7 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
       have_law = false;
       break;
     }
-    SolveVa(grid, limits, request, ws, &va);
+    SolveVa(grid, va_limits, request, ws, &va);
     if (va.status != VaStatus::kOk) {
       result->message =
           std::string("with s̈ = 0 for half the jerk filter window (") + FormatDouble(0.5 * tau) +
@@ -323,6 +331,34 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
                       FormatDouble(result->report.max_ratio) +
                       " (no uniform time stretch is possible with non-zero boundary speeds)";
   }
+  return OkStatus();
+}
+
+}  // namespace
+
+Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits,
+                        const TimeOptimalOptions& options, const PathGrid& grid, double x_start,
+                        double x_end, double optimal_duration, VaWorkspace* ws,
+                        JerkResult* result) {
+  GEODESIC_RETURN_IF_ERROR(Refine(path, limits, 1.0, options, grid, x_start, x_end, ws, result));
+  // A window long against the motion means the jerk limit, not the acceleration limit, sets the
+  // pace: lowering the acceleration limits by beta lengthens the optimum about like 1/√beta and
+  // shortens τ like beta, which is best at beta = (T/(2τ))^(2/3) (exact on a line in the
+  // acceleration-limited regime). At most three such steps, each kept only if faster.
+  double beta = 1.0;
+  for (int step = 0; step < kMaxAccelerationSteps && result->met; ++step) {
+    const double va_time = result->law.end_time - result->tau;
+    if (!(result->tau > 0.5 * std::max(va_time, optimal_duration))) break;
+    const double next = beta * std::pow(va_time / (2.0 * result->tau), 2.0 / 3.0);
+    if (!(next < 0.9 * beta) || !(next > 1e-12)) break;
+    JerkResult trial;
+    GEODESIC_RETURN_IF_ERROR(Refine(path, limits, next, options, grid, x_start, x_end, ws, &trial));
+    if (!trial.met || !(trial.law.end_time < result->law.end_time)) break;
+    beta = next;
+    trial.iterations += result->iterations;
+    *result = std::move(trial);
+  }
+  result->acceleration_scale = beta;
   return OkStatus();
 }
 

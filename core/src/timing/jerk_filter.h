@@ -40,12 +40,15 @@ struct JerkResult {
   double tau = 0.0;
   double stretch = 1.0;
   int iterations = 0;
+  double acceleration_scale = 1.0;  ///< beta: the optimum was computed with limits beta·a_i
 };
 
 /// Runs the refinement from the velocity/acceleration problem on `grid` with boundary speeds
-/// √x_start, √x_end. Errors: only those of CheckTimeLaw (non-finite path derivatives).
+/// √x_start, √x_end, whose optimum takes `optimal_duration`; when the window comes out long
+/// against the motion, again with the acceleration limits of the underlying optimum lowered.
+/// Errors: only those of CheckTimeLaw (non-finite path derivatives).
 Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits,
                         const TimeOptimalOptions& options, const PathGrid& grid, double x_start,
-                        double x_end, VaWorkspace* ws, JerkResult* result);
+                        double x_end, double optimal_duration, VaWorkspace* ws, JerkResult* result);
 
 }  // namespace geodesic::internal

@@ -14,6 +14,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Boundary speeds this close (relative, in x) to the admissible bound count as admissible, so
 // that a caller passing the largest admissible speed it was told is not refused for rounding.
 constexpr double kBoundaryTolerance = 1e-12;
+// Cap on x = ṡ² (1/s²) from huge velocity limits, so that x and the LP's terms stay finite.
+constexpr double kMaxSpeedSquared = 1e300;
 
 // The half-planes of stage k (Pham & Pham 2018, the discretized problem with the interpolation
 // scheme), given K_{k+1} = [next_lo, next_hi]:
@@ -60,6 +62,7 @@ Status EvaluateGrid(const GeometricPath& path, const KinematicLimits& limits, in
   grid->speed_cap.resize(intervals + 1);
   VectorXd d(n), dd(n);
   double largest_cap = -kInf;
+  bool moving = false;
   for (int k = 0; k <= intervals; ++k) {
     const double s = grid->s(k);
     path.Evaluate(s, nullptr, &d, &dd);
@@ -71,16 +74,22 @@ Status EvaluateGrid(const GeometricPath& path, const KinematicLimits& limits, in
     grid->ddq.col(k) = dd;
     double cap = kInf;
     for (int i = 0; i < n; ++i) {
-      const double ratio = limits.max_velocity[i] / std::abs(d[i]);  // +inf for q'_i = 0
-      cap = std::min(cap, ratio * ratio);
+      if (d[i] == 0.0) continue;
+      const double ratio = limits.max_velocity[i] / std::abs(d[i]);
+      cap = std::min(cap, std::min(ratio * ratio, kMaxSpeedSquared));  // no overflow to +inf
+      moving = true;
     }
     grid->speed_cap[k] = cap;
     if (cap < kInf) largest_cap = std::max(largest_cap, cap);
   }
-  grid->zero_length = !(largest_cap > -kInf);
-  if (!grid->zero_length) {
-    for (int k = 0; k <= intervals; ++k) {
-      if (!(grid->speed_cap[k] < kInf)) grid->speed_cap[k] = largest_cap;
+  grid->zero_length = !moving;
+  if (grid->zero_length) return OkStatus();
+  for (int k = 0; k <= intervals; ++k) {
+    if (!(grid->speed_cap[k] < kInf)) grid->speed_cap[k] = largest_cap;
+    if (!(grid->speed_cap[k] > 0.0)) {
+      return InvalidArgumentError(
+          "max_velocity", "too small for this path: ṡ² <= (v_i/|q'_i|)² underflows to 0 at s = " +
+                              FormatDouble(grid->s(k)));
     }
   }
   return OkStatus();

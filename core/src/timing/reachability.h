@@ -33,10 +33,11 @@ struct PathGrid {
   double s(int k) const { return static_cast<double>(k) / intervals; }
 };
 
-/// Evaluates q' and q'' at the N + 1 grid points and the velocity caps on x. Points where every
-/// q'_i = 0 have no velocity cap; they get the largest cap found elsewhere on the path so that x
-/// stays finite (their acceleration limits |q''_i|·x <= a_i bind first in practice). Returns
-/// kFailedPrecondition ("path") for a non-finite derivative.
+/// Evaluates q' and q'' at the N + 1 grid points and the velocity caps on x (at most 1e300).
+/// Points where every q'_i = 0 have no velocity cap; they get the largest cap found elsewhere on
+/// the path so that x stays finite (their acceleration limits |q''_i|·x <= a_i bind first in
+/// practice). zero_length: q' = 0 at every grid point. Returns kFailedPrecondition ("path") for a
+/// non-finite derivative, kInvalidArgument ("max_velocity") when a cap underflows to 0.
 Status EvaluateGrid(const GeometricPath& path, const KinematicLimits& limits, int intervals,
                     PathGrid* grid);
 

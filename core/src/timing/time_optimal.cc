@@ -282,8 +282,11 @@ StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
     return r;
   }
   PathTimeLaw va_law;
-  if (!internal::BuildVaTimeLaw(grid, va, &va_law)) {
-    return InternalError("the path speed vanishes on a grid interval");
+  if (!internal::BuildVaTimeLaw(grid, va, &va_law) || !std::isfinite(va_law.end_time)) {
+    // Only limits so small against the path that ṡ² underflows (e.g. a_i = 1e-300) get here.
+    return InvalidArgumentError("max_acceleration",
+                                "too small for this path: the duration is not finite in "
+                                "double precision");
   }
   r.optimal_duration = va_law.end_time;
   r.path_speed.resize(N + 1);
@@ -310,11 +313,12 @@ StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
   }
 
   internal::JerkResult jerk;
-  GEODESIC_RETURN_IF_ERROR(
-      internal::SolveJerkLimited(*path, limits, options, grid, x_start, x_end, &ws, &jerk));
+  GEODESIC_RETURN_IF_ERROR(internal::SolveJerkLimited(*path, limits, options, grid, x_start, x_end,
+                                                      r.optimal_duration, &ws, &jerk));
   r.filter_window = jerk.tau;
   r.jerk_iterations = jerk.iterations;
   r.time_stretch = jerk.stretch;
+  r.acceleration_scale = jerk.acceleration_scale;
   if (!jerk.met) {
     r.outcome = TimeOptimalOutcome::kJerkLimitNotMet;
     r.message = "jerk limits not met: " + jerk.message;
@@ -329,7 +333,8 @@ StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
   r.message = "jerk-limited: " + FormatDouble(r.duration) + " s, " + FormatDouble(r.jerk_slowdown) +
               "x the velocity/acceleration optimum (" + FormatDouble(r.optimal_duration) +
               " s); filter window " + FormatDouble(r.filter_window) + " s, " +
-              std::to_string(r.jerk_iterations) + " iterations, time stretch " +
+              std::to_string(r.jerk_iterations) + " passes, acceleration scale " +
+              FormatDouble(r.acceleration_scale) + ", time stretch " +
               FormatDouble(r.time_stretch) + "; active: jerk on " +
               Share(r.active, ConstraintKind::kJerk) + " of the intervals";
   return r;
