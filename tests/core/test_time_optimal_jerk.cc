@@ -122,12 +122,17 @@ TEST(TimeOptimalJerk, SevenJointPathIsWithinAllLimits) {
     std::cout << "dense excess: velocity " << e.velocity << ", acceleration " << e.acceleration
               << ", jerk " << e.jerk << "; from differences: acceleration " << e.accel_fd
               << ", jerk " << e.jerk_fd << "\n";
-    EXPECT_LE(e.velocity, 1e-6);
-    EXPECT_LE(e.acceleration, 1e-6);
-    EXPECT_LE(e.jerk, 1e-6);
-    EXPECT_LE(e.jerk_fd, 1e-6);
-    EXPECT_LE(e.accel_fd, 1e-6);
-    EXPECT_NEAR(r->jerk_slowdown, r->duration / r->optimal_duration, 1e-15);
+    EXPECT_LE(e.velocity, 1e-9);
+    EXPECT_LE(e.acceleration, 1e-9);
+    EXPECT_LE(e.jerk, 1e-9);
+    EXPECT_LE(e.jerk_fd, 1e-9);
+    EXPECT_LE(e.accel_fd, 1e-9);
+    // The slowdown is against the velocity/acceleration optimum of an independent call.
+    const StatusOr<TimeOptimalTrajectory> va =
+        TimeOptimalScaling(path, testing::WithoutJerk(limits), Options(1000));
+    ASSERT_THAT(va, IsOk());
+    EXPECT_EQ(r->optimal_duration, va->duration);
+    EXPECT_NEAR(r->jerk_slowdown, r->duration / va->duration, 1e-15);
     EXPECT_GT(r->jerk_slowdown, 1.0);
   }
 }
@@ -165,7 +170,7 @@ TEST(TimeOptimalJerk, MovingBoundariesKeepTheirSpeedsAndStartWithoutAcceleration
   EXPECT_NEAR((*ends)[1].sd, 0.3, 1e-12);
   EXPECT_NEAR((*ends)[1].sdd, 0.0, 1e-9);
   const JerkExcess e = CheckJerkDense(limits, *r, 20);
-  EXPECT_LE(std::max({e.velocity, e.acceleration, e.jerk, e.jerk_fd}), 1e-6);
+  EXPECT_LE(std::max({e.velocity, e.acceleration, e.jerk, e.jerk_fd}), 1e-9);
 }
 
 TEST(TimeOptimalJerk, PathWithoutThirdDerivativeUsesDifferences) {
@@ -179,9 +184,9 @@ TEST(TimeOptimalJerk, PathWithoutThirdDerivativeUsesDifferences) {
   ASSERT_EQ(r->outcome, TimeOptimalOutcome::kJerkLimited) << r->message;
   const JerkExcess e = CheckJerkDense(limits, *r, 20);
   std::cout << "differences: acceleration " << e.accel_fd << ", jerk " << e.jerk_fd << "\n";
-  EXPECT_LE(e.jerk_fd, 1e-6);
-  EXPECT_LE(e.accel_fd, 1e-6);
-  EXPECT_LE(e.velocity, 1e-6);
+  EXPECT_LE(e.jerk_fd, 1e-9);
+  EXPECT_LE(e.accel_fd, 1e-9);
+  EXPECT_LE(e.velocity, 1e-9);
 }
 
 TEST(TimeOptimalJerk, CoastingThatBreaksALimitIsReportedNotMet) {

@@ -16,7 +16,7 @@
 // cost is exactly linear in the grid, every step is a closed-form LP whose answer is admissible by
 // construction (an infeasible boundary speed shows as an empty controllable set), and it applies
 // unchanged to any per-joint box limits. Its price, a first-order duration error in Δs, is
-// 1e-3 relative at the default grid.
+// below 1e-3 relative at the default grid (4e-4 to 7e-4 on the test paths at N = 1000).
 
 #include <limits>
 #include <memory>
@@ -36,7 +36,7 @@ namespace geodesic {
 ///
 /// Contract: dim() >= 1 is fixed for the object's lifetime; Evaluate() is const and thread-safe
 /// (one path may be scaled and sampled from several threads) and is called only with
-/// s ∈ [0, 1] and non-null outputs already sized dim().
+/// s ∈ [0, 1]; the outputs that are not null are already sized dim().
 class GeometricPath {
  public:
   virtual ~GeometricPath() = default;
@@ -107,7 +107,8 @@ enum class TimeOptimalOutcome {
   kNotControllable,       ///< no path speed at s = 0 leads to the end at end_path_speed (the limits
                           ///< force the speed below it too close to the end)
   kJerkLimitNotMet,       ///< jerk limits with non-zero boundary speeds: no trajectory within all
-                          ///< limits was found (see message); never returned for rest-to-rest
+                          ///< limits was found (see message); rest-to-rest laws get a final
+                          ///< uniform time stretch instead
 };
 const char* TimeOptimalOutcomeName(TimeOptimalOutcome outcome);
 
@@ -136,7 +137,7 @@ struct PeakRatios {
 
 /// The path parameter and the joint state at one time.
 struct TimeOptimalSample {
-  double t = 0.0;     ///< s
+  double t = 0.0;     ///< time, seconds
   double s = 0.0;     ///< ∈ [0, 1], nondecreasing in t
   double sd = 0.0;    ///< ṡ, 1/s
   double sdd = 0.0;   ///< s̈, 1/s² (right-sided at piece boundaries; left-sided at t = T)
@@ -183,7 +184,7 @@ struct TimeOptimalTrajectory {
   /// Duration of the velocity/acceleration optimum on the same grid (= duration unless jerk
   /// limited). NaN when that problem is infeasible.
   double optimal_duration = std::numeric_limits<double>::quiet_NaN();
-  /// duration / optimal_duration: 1 without jerk limits (and for a zero-length path), > 1 with.
+  /// duration / optimal_duration: 1 without jerk limits (and for a zero-length path), >= 1 with.
   double jerk_slowdown = std::numeric_limits<double>::quiet_NaN();
 
   /// The s-grid s_k = k/N (N + 1 entries) and, on it, the velocity/acceleration optimum: ṡ at s_k
@@ -252,9 +253,10 @@ struct TimeOptimalTrajectory {
 /// GeometricPath::EvaluateThirdDerivative or central differences of q''.
 ///
 /// Errors (Status): kInvalidArgument for a null path ("path"), dim() < 1 ("path"), and the
-/// fields of KinematicLimits::Validate and TimeOptimalOptions::Validate; kResourceExhausted for
-/// grid_intervals above the cap; kFailedPrecondition ("path") when the path returns a non-finite
-/// derivative. Infeasible boundary speeds are not errors: they are outcomes, without a
+/// fields of KinematicLimits::Validate and TimeOptimalOptions::Validate, or limits so small
+/// against the path that ṡ² underflows ("max_velocity", "max_acceleration"); kResourceExhausted
+/// for grid_intervals above the cap; kFailedPrecondition ("path") when the path returns a
+/// non-finite derivative. Infeasible boundary speeds are not errors: they are outcomes, without a
 /// trajectory.
 ///
 /// Cost: O(N·n) time and memory: N + 1 path evaluations for the grid and N·check_points_per_piece

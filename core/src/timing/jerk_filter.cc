@@ -326,7 +326,7 @@ Status Refine(const GeometricPath& path, const KinematicLimits& limits, double b
     result->message.clear();
   } else {
     result->message = "after " + std::to_string(result->iterations) +
-                      " refinement iterations the jerk-filtered trajectory still exceeds a limit "
+                      " refinement passes the jerk-filtered trajectory still exceeds a limit "
                       "by a factor " +
                       FormatDouble(result->report.max_ratio) +
                       " (no uniform time stretch is possible with non-zero boundary speeds)";
@@ -347,7 +347,9 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
   // acceleration-limited regime). At most three such steps, each kept only if faster.
   double beta = 1.0;
   for (int step = 0; step < kMaxAccelerationSteps && result->met; ++step) {
-    const double va_time = result->law.end_time - result->tau;
+    // The filter adds τ/2 at each end at rest (moving ends coast inside the optimum).
+    const double rest_ends = (x_start == 0.0 ? 0.5 : 0.0) + (x_end == 0.0 ? 0.5 : 0.0);
+    const double va_time = result->law.end_time - rest_ends * result->tau;
     if (!(result->tau > 0.5 * std::max(va_time, optimal_duration))) break;
     const double next = beta * std::pow(va_time / (2.0 * result->tau), 2.0 / 3.0);
     if (!(next < 0.9 * beta) || !(next > 1e-12)) break;
