@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -304,6 +305,59 @@ TEST(TimeOptimalLimits, ExcessBetweenGridPointsIsSecondOrder) {
   const double order = FitOrder(sizes, excess);
   std::cout << "observed order of the excess: " << order << "\n";
   EXPECT_NEAR(order, 2.0, 0.3);
+}
+
+// Random problems (seeded): every answer is a trajectory within the limits (to the stated
+// tolerances: exact at grid points without jerk limits, 1e-9 at every checked point with) or an
+// infeasible outcome with a message; never an error, NaN or infinity.
+TEST(TimeOptimalFuzz, RandomProblemsAreWithinLimitsOrReported) {
+  std::mt19937_64 rng = testing::SeededRng(8080);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> dim(1, 7), harmonics(1, 3);
+  int trajectories = 0, infeasible = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const int n = dim(rng);
+    const auto path = testing::RandomTrigPath(n, harmonics(rng), 1000 + trial);
+    KinematicLimits limits;
+    limits.max_velocity = testing::RandomVector(rng, n, 0.2, 3.2);
+    limits.max_acceleration = testing::RandomVector(rng, n, 0.2, 5.2);
+    if (trial % 2 == 1) limits.max_jerk = testing::RandomVector(rng, n, 1.0, 61.0);
+    // Boundary speeds: mostly rest, sometimes moving, sometimes beyond any limit.
+    const double start = trial % 3 == 0 ? 0.0 : unit(rng) * (trial % 5 == 0 ? 5.0 : 0.4);
+    const double end = trial % 4 == 0 ? 0.0 : unit(rng) * (trial % 7 == 0 ? 5.0 : 0.4);
+    const int N = trial % 3 == 2 ? 50 : 400;
+    const StatusOr<TimeOptimalTrajectory> r =
+        TimeOptimalScaling(path, limits, Options(N, start, end));
+    ASSERT_THAT(r, IsOk());
+    ASSERT_FALSE(r->message.empty());
+    if (!r->has_trajectory()) {
+      ++infeasible;
+      EXPECT_TRUE(std::isnan(r->duration));
+      continue;
+    }
+    ++trajectories;
+    ASSERT_TRUE(std::isfinite(r->duration) && r->duration > 0.0) << r->message;
+    if (limits.has_jerk()) {
+      EXPECT_LE(r->peaks.velocity, 1.0 + 1e-9) << r->message;
+      EXPECT_LE(r->peaks.acceleration, 1.0 + 1e-9) << r->message;
+      EXPECT_LE(r->peaks.jerk, 1.0 + 1e-9) << r->message;
+      EXPECT_GE(r->jerk_slowdown, 1.0 - 1e-12);
+    } else {
+      EXPECT_LE(WorstGridPointRatio(*path, limits, *r), 1.0 + 1e-9) << r->message;
+      EXPECT_TRUE(CheckDense(*path, limits, *r, BoundsBetweenGridPoints(*path, *r)).within_bounds);
+    }
+    const StatusOr<std::vector<TimeOptimalSample>> samples = r->Sample(Sampling::Count(201));
+    ASSERT_THAT(samples, IsOk());
+    for (const TimeOptimalSample& x : *samples) {
+      ASSERT_TRUE(x.q.allFinite() && x.qd.allFinite() && x.qdd.allFinite() && x.qddd.allFinite());
+    }
+    EXPECT_NEAR(samples->front().sd, start, 1e-9 * (1.0 + start));
+    EXPECT_NEAR(samples->back().sd, end, 1e-9 * (1.0 + end));
+  }
+  std::cout << trajectories << " trajectories, " << infeasible << " infeasible\n";
+  EXPECT_GT(trajectories, 30);
+  EXPECT_GT(infeasible, 3);
 }
 
 TEST(TimeOptimalPath, SamplesLieOnThePathAndSIsMonotone) {

@@ -242,7 +242,9 @@ struct TimeOptimalTrajectory {
 /// When τ comes out longer than half the motion (jerk limits small against the acceleration
 /// limits), the jerk, not the acceleration, sets the pace: the whole is repeated with the
 /// acceleration limits of the underlying optimum lowered by β = (T/2τ)^(2/3) (the optimum of
-/// T/√β + βτ), at most three times, keeping the fastest (acceleration_scale).
+/// T/√β + βτ), at most three times, keeping the fastest (acceleration_scale); and if the
+/// first attempt fails (a moving end whose coasting the long window makes impossible), with
+/// β = 1/4, 1/16, ... down to 1/256.
 /// Rest-to-rest laws that still exceed a limit get a final uniform time stretch λ (exact: q̇, q̈,
 /// q⃛ scale by 1/λ, 1/λ², 1/λ³; reported as time_stretch). Guarantee: at every checked point all
 /// limits hold to 1e-9 relative; between checked points the excess is O(h²) in their spacing h.

@@ -341,11 +341,26 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
                         double x_end, double optimal_duration, VaWorkspace* ws,
                         JerkResult* result) {
   GEODESIC_RETURN_IF_ERROR(Refine(path, limits, 1.0, options, grid, x_start, x_end, ws, result));
+  double beta = 1.0;
+  // With a moving end, a long window can make the coasting it needs impossible; lower
+  // accelerations shorten the window. Tried only when the first refinement fails; its message is
+  // kept if none succeeds.
+  for (double trial_beta = 0.25; !result->met && trial_beta > 1e-3; trial_beta *= 0.25) {
+    JerkResult trial;
+    GEODESIC_RETURN_IF_ERROR(
+        Refine(path, limits, trial_beta, options, grid, x_start, x_end, ws, &trial));
+    trial.iterations += result->iterations;
+    if (trial.met) {
+      beta = trial_beta;
+      *result = std::move(trial);
+    } else {
+      result->iterations = trial.iterations;
+    }
+  }
   // A window long against the motion means the jerk limit, not the acceleration limit, sets the
   // pace: lowering the acceleration limits by beta lengthens the optimum about like 1/√beta and
   // shortens τ like beta, which is best at beta = (T/(2τ))^(2/3) (exact on a line in the
   // acceleration-limited regime). At most three such steps, each kept only if faster.
-  double beta = 1.0;
   for (int step = 0; step < kMaxAccelerationSteps && result->met; ++step) {
     // The filter adds τ/2 at each end at rest (moving ends coast inside the optimum).
     const double rest_ends = (x_start == 0.0 ? 0.5 : 0.0) + (x_end == 0.0 ? 0.5 : 0.0);

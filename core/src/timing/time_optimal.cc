@@ -70,9 +70,15 @@ void SetInfeasible(const internal::VaProfile& va, const internal::PathGrid& grid
       break;
     case internal::VaStatus::kEndTooFast:
       r->outcome = TimeOptimalOutcome::kInfeasibleEndSpeed;
-      r->message = "end_path_speed " + end + " 1/s is above the largest admissible " +
-                   FormatDouble(std::sqrt(grid.speed_cap[grid.intervals])) +
-                   " 1/s at s = 1 (velocity limits), or the acceleration limits exclude it there";
+      if (va.failed_stage == grid.intervals) {
+        r->message = "end_path_speed " + end + " 1/s is above the largest admissible " +
+                     FormatDouble(std::sqrt(grid.speed_cap[grid.intervals])) +
+                     " 1/s at s = 1 (velocity limits)";
+      } else {
+        r->message = "end_path_speed " + end +
+                     " 1/s cannot be met within the acceleration limits at the end of the path "
+                     "(q''·ṡ² there cannot be compensated along the last grid interval)";
+      }
       break;
     case internal::VaStatus::kNotControllable:
       r->outcome = TimeOptimalOutcome::kNotControllable;
