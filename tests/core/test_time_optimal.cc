@@ -6,6 +6,7 @@
 // test_time_optimal_brute_force.cc.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -637,6 +638,60 @@ TEST(TimeOptimalBadInput, ExtremeLimitsGiveFiniteAnswersOrNamedErrors) {
       ASSERT_TRUE(x.qd.allFinite() && x.qdd.allFinite() && x.qddd.allFinite());
     }
     std::cout << "j = " << j << ": " << r->message << "\n";
+  }
+}
+
+// Cancellation and deadlines are outcomes without a trajectory, reached within a few ms.
+TEST(TimeOptimalStop, CancelAndDeadlineAreOutcomes) {
+  const auto path = testing::RandomTrigPath(7, 3, 20261213);
+  for (bool jerk : {false, true}) {
+    const KinematicLimits limits = jerk ? SevenJointLimits() : WithoutJerk(SevenJointLimits());
+    StopSignal cancelled;
+    cancelled.RequestCancel();
+    TimeOptimalOptions options = Options(20000);
+    options.stop = &cancelled;
+    StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, options);
+    ASSERT_THAT(r, IsOk());
+    EXPECT_EQ(r->outcome, TimeOptimalOutcome::kCancelled) << r->message;
+    EXPECT_FALSE(r->has_trajectory());
+    EXPECT_TRUE(std::isnan(r->duration));
+    // A deadline that passes during the solve (the whole solve takes ~10 ms without jerk limits
+    // and ~1 s with at N = 100000).
+    StopSignal deadline;
+    deadline.set_deadline(StopSignal::Clock::now() + std::chrono::milliseconds(2));
+    options = Options(100000);
+    options.stop = &deadline;
+    const auto t0 = std::chrono::steady_clock::now();
+    r = TimeOptimalScaling(path, limits, options);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_THAT(r, IsOk());
+    EXPECT_EQ(r->outcome, TimeOptimalOutcome::kDeadline) << r->message;
+    EXPECT_FALSE(r->has_trajectory());
+    EXPECT_LT(seconds, 0.5) << r->message;
+    std::cout << (jerk ? "jerk: " : "") << r->message << " after " << seconds << " s\n";
+    if (jerk) {
+      // A poll that says stop on its 20th call: past the grid and the first optimum (2 + 4 checks
+      // at N = 10000), inside the refinement.
+      StopSignal polled;
+      int calls = 0;
+      polled.set_cancel_poll([&calls] { return ++calls >= 20; }, std::chrono::nanoseconds(0));
+      options = Options(10000);
+      options.stop = &polled;
+      r = TimeOptimalScaling(path, limits, options);
+      ASSERT_THAT(r, IsOk());
+      EXPECT_EQ(r->outcome, TimeOptimalOutcome::kCancelled) << r->message;
+      EXPECT_EQ(r->message, "cancelled during the jerk refinement");
+    }
+    // An unused signal changes nothing.
+    StopSignal idle;
+    options = Options(500);
+    options.stop = &idle;
+    const StatusOr<TimeOptimalTrajectory> with = TimeOptimalScaling(path, limits, options);
+    const StatusOr<TimeOptimalTrajectory> without = TimeOptimalScaling(path, limits, Options(500));
+    ASSERT_THAT(with, IsOk());
+    ASSERT_THAT(without, IsOk());
+    EXPECT_EQ(with->duration, without->duration);
   }
 }
 

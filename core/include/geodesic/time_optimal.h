@@ -27,6 +27,7 @@
 
 #include "geodesic/metric.h"
 #include "geodesic/status.h"
+#include "geodesic/stop.h"
 #include "geodesic/trajectory.h"
 
 namespace geodesic {
@@ -91,6 +92,10 @@ struct TimeOptimalOptions {
   /// Interior points per piece of the time law at which the result's peaks (and, with jerk
   /// limits, the verification) are evaluated, besides every piece boundary; in [0, 64].
   int check_points_per_piece = 3;
+  /// Cancellation and deadline, checked every 4096 grid points, stages and pieces and at every
+  /// jerk refinement pass (~2 ms apart at most for n = 7); a stop is the outcome kCancelled or
+  /// kDeadline, without a trajectory. Not owned; may be null.
+  const StopSignal* stop = nullptr;
 
   /// Names "grid_intervals" (kInvalidArgument below 2, kResourceExhausted above the cap),
   /// "start_path_speed", "end_path_speed", "check_points_per_piece".
@@ -109,6 +114,8 @@ enum class TimeOptimalOutcome {
   kJerkLimitNotMet,       ///< jerk limits with non-zero boundary speeds: no trajectory within all
                           ///< limits was found (see message); rest-to-rest laws get a final
                           ///< uniform time stretch instead
+  kCancelled,             ///< options.stop asked to stop
+  kDeadline,              ///< options.stop's deadline passed
 };
 const char* TimeOptimalOutcomeName(TimeOptimalOutcome outcome);
 

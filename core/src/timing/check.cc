@@ -135,7 +135,12 @@ Status CheckTimeLaw(const GeometricPath& path, const KinematicLimits& limits,
   };
   auto piece_end = [&](int j) { return j + 1 < pieces ? law.pieces[j + 1].t0 : law.end_time; };
 
+  report->stop_reason = StopReason::kNone;
   for (int j = 0; j < pieces; ++j) {
+    if (settings.stop && j % kStopInterval == kStopInterval - 1 &&
+        (report->stop_reason = settings.stop->Check()) != StopReason::kNone) {
+      return OkStatus();
+    }
     const PathTimeLaw::Piece& p = law.pieces[j];
     const double dt = piece_end(j) - p.t0;
     // Piece boundaries.

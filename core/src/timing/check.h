@@ -16,6 +16,7 @@ struct CheckSettings {
   /// For a time law from BuildVaTimeLaw on this grid: piece k is grid interval k, its ends are
   /// grid points, and their derivatives are taken from the grid instead of the path.
   const PathGrid* va_grid = nullptr;
+  const StopSignal* stop = nullptr;  ///< checked every kStopInterval pieces; may be null
 };
 
 /// A checked point where velocity, acceleration or the path-curvature part of the jerk is over
@@ -36,6 +37,8 @@ struct CheckReport {
   /// |q'·s⃛| / (j − |curvature part|) by which the filter window must grow so that the jerk meets
   /// its limit there (< 1: it may shrink). 0 when there is no such point.
   double filter_need = 0.0;
+  /// Set when settings.stop said so; the report is then incomplete.
+  StopReason stop_reason = StopReason::kNone;
 };
 
 /// Checks `law` (whose s runs along `path`) on the grid of `grid_intervals` intervals (for the

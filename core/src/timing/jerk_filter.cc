@@ -80,6 +80,8 @@ const char* VaStatusText(VaStatus status) {
       return "the end path speed is too fast";
     case VaStatus::kNotControllable:
       return "the end path speed cannot be reached";
+    case VaStatus::kStopped:
+      return "stopped";
   }
   return "?";
 }
@@ -170,6 +172,7 @@ Status Refine(const GeometricPath& path, const KinematicLimits& limits, double b
   CheckSettings settings;
   settings.interior = options.check_points_per_piece;
   settings.jerk = true;
+  settings.stop = options.stop;
   CheckSettings sparse = settings;
   sparse.interior = std::min(1, settings.interior);
   CheckReport sparse_report;
@@ -186,13 +189,23 @@ Status Refine(const GeometricPath& path, const KinematicLimits& limits, double b
   std::vector<double> need(N + 1);
   result->met = false;
   result->message.clear();
+  result->stop_reason = StopReason::kNone;
+  // A stop at any point ends the refinement without a law.
+  auto stopped = [&](StopReason reason) {
+    if (reason == StopReason::kNone) return false;
+    result->stop_reason = reason;
+    result->met = false;
+    return true;
+  };
 
   enum class Phase { kCalibrate, kTighten };
   Phase phase = Phase::kCalibrate;
   int calibration_steps = 0, recalibrations = 0;
   int it = 1;
   for (; it <= kMaxJerkIterations; ++it) {
+    if (options.stop && stopped(options.stop->Check())) return OkStatus();
     VaRequest request;
+    request.stop = options.stop;
     request.x_start = x_start;
     request.x_end = x_end;
     request.scale = &scale;
@@ -205,6 +218,7 @@ Status Refine(const GeometricPath& path, const KinematicLimits& limits, double b
       break;
     }
     SolveVa(grid, va_limits, request, ws, &va);
+    if (stopped(va.stop_reason)) return OkStatus();
     if (va.status != VaStatus::kOk) {
       result->message =
           std::string("with s̈ = 0 for half the jerk filter window (") + FormatDouble(0.5 * tau) +
@@ -222,11 +236,13 @@ Status Refine(const GeometricPath& path, const KinematicLimits& limits, double b
     FilterTimeLaw(va_law, N, sd_start, sd_end, tau, &result->law, &offset);
     tau_used = tau;
     GEODESIC_RETURN_IF_ERROR(CheckTimeLaw(path, limits, result->law, N, sparse, &sparse_report));
+    if (stopped(sparse_report.stop_reason)) return OkStatus();
     have_law = true;
     const CheckReport* check = &sparse_report;
     if (sparse_report.max_ratio <= 1.0 + kCheckTolerance) {
       GEODESIC_RETURN_IF_ERROR(
           CheckTimeLaw(path, limits, result->law, N, settings, &result->report));
+      if (stopped(result->report.stop_reason)) return OkStatus();
       check = &result->report;
     }
     const CheckReport& r = *check;
@@ -312,6 +328,7 @@ Status Refine(const GeometricPath& path, const KinematicLimits& limits, double b
   if (!have_law) return OkStatus();
   if (!best) {
     GEODESIC_RETURN_IF_ERROR(CheckTimeLaw(path, limits, result->law, N, settings, &result->report));
+    if (stopped(result->report.stop_reason)) return OkStatus();
   }
 
   if (result->report.max_ratio > 1.0 && rest_to_rest) {
@@ -320,6 +337,7 @@ Status Refine(const GeometricPath& path, const KinematicLimits& limits, double b
     StretchTimeLaw(lambda, &result->law);
     result->stretch = lambda;
     GEODESIC_RETURN_IF_ERROR(CheckTimeLaw(path, limits, result->law, N, settings, &result->report));
+    if (stopped(result->report.stop_reason)) return OkStatus();
   }
   result->met = result->report.max_ratio <= 1.0 + kCheckTolerance;
   if (result->met) {
@@ -345,10 +363,16 @@ Status SolveJerkLimited(const GeometricPath& path, const KinematicLimits& limits
   // With a moving end, a long window can make the coasting it needs impossible; lower
   // accelerations shorten the window. Tried only when the first refinement fails; its message is
   // kept if none succeeds.
-  for (double trial_beta = 0.25; !result->met && trial_beta > 1e-3; trial_beta *= 0.25) {
+  for (double trial_beta = 0.25;
+       !result->met && result->stop_reason == StopReason::kNone && trial_beta > 1e-3;
+       trial_beta *= 0.25) {
     JerkResult trial;
     GEODESIC_RETURN_IF_ERROR(
         Refine(path, limits, trial_beta, options, grid, x_start, x_end, ws, &trial));
+    if (trial.stop_reason != StopReason::kNone) {
+      result->stop_reason = trial.stop_reason;
+      break;
+    }
     trial.iterations += result->iterations;
     if (trial.met) {
       beta = trial_beta;

@@ -41,6 +41,7 @@ struct JerkResult {
   double stretch = 1.0;
   int iterations = 0;
   double acceleration_scale = 1.0;  ///< beta: the optimum was computed with limits beta·a_i
+  StopReason stop_reason = StopReason::kNone;  ///< options.stop said so (nothing else is valid)
 };
 
 /// Runs the refinement from the velocity/acceleration problem on `grid` with boundary speeds

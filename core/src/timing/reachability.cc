@@ -52,7 +52,8 @@ void BuildStage(const PathGrid& grid, const KinematicLimits& limits, const VaReq
 }  // namespace
 
 Status EvaluateGrid(const GeometricPath& path, const KinematicLimits& limits, int intervals,
-                    PathGrid* grid) {
+                    const StopSignal* stop, PathGrid* grid, StopReason* stopped) {
+  *stopped = StopReason::kNone;
   const int n = path.dim();
   grid->n = n;
   grid->intervals = intervals;
@@ -64,6 +65,10 @@ Status EvaluateGrid(const GeometricPath& path, const KinematicLimits& limits, in
   double largest_cap = -kInf;
   bool moving = false;
   for (int k = 0; k <= intervals; ++k) {
+    if (stop && k % kStopInterval == kStopInterval - 1 &&
+        (*stopped = stop->Check()) != StopReason::kNone) {
+      return OkStatus();
+    }
     const double s = grid->s(k);
     path.Evaluate(s, nullptr, &d, &dd);
     if (!d.allFinite() || !dd.allFinite()) {
@@ -100,7 +105,15 @@ void SolveVa(const PathGrid& grid, const KinematicLimits& limits, const VaReques
   const int N = grid.intervals;
   const double two_ds = 2.0 * grid.ds;
   p->status = VaStatus::kOk;
+  p->stop_reason = StopReason::kNone;
   p->failed_stage = -1;
+  auto stopped = [&](int k) {
+    if (!request.stop || k % kStopInterval != kStopInterval - 1) return false;
+    p->stop_reason = request.stop->Check();
+    if (p->stop_reason == StopReason::kNone) return false;
+    p->status = VaStatus::kStopped;
+    return true;
+  };
   p->x.assign(N + 1, 0.0);
   p->u.assign(N, 0.0);
   p->lo.assign(N + 1, 0.0);
@@ -117,6 +130,7 @@ void SolveVa(const PathGrid& grid, const KinematicLimits& limits, const VaReques
 
   // Backward pass: K_k = {x : some admissible u at stage k leads into K_{k+1}}.
   for (int k = N - 1; k >= 0; --k) {
+    if (stopped(k)) return;
     BuildStage(grid, limits, request, k, p->lo[k + 1], p->hi[k + 1], &ws->stage);
     double hi = 0.0, lo = 0.0;
     if (!ExtremeX(ws->stage, +1, &hi)) {
@@ -149,6 +163,7 @@ void SolveVa(const PathGrid& grid, const KinematicLimits& limits, const VaReques
   // Forward pass: the largest admissible u at each stage (Algorithm 1's greedy step).
   p->x[0] = std::clamp(x0, p->lo[0], p->hi[0]);
   for (int k = 0; k < N; ++k) {
+    if (stopped(k)) return;
     BuildStage(grid, limits, request, k, p->lo[k + 1], p->hi[k + 1], &ws->stage);
     // x_k ∈ K_k, so the u-interval is not empty up to rounding; its top is finite (bounded by
     // max K_{k+1}). u is kept as the LP gives it (recomputing it from x_{k+1} − x_k would cost

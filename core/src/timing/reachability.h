@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "geodesic/status.h"
+#include "geodesic/stop.h"
 #include "geodesic/time_optimal.h"
 #include "stage_lp.h"
 
@@ -38,8 +39,13 @@ struct PathGrid {
 /// the path so that x stays finite (their acceleration limits |q''_i|·x <= a_i bind first in
 /// practice). zero_length: q' = 0 at every grid point. Returns kFailedPrecondition ("path") for a
 /// non-finite derivative, kInvalidArgument ("max_velocity") when a cap underflows to 0.
+/// Checks `stop` (may be null) every kStopInterval points; on a stop returns OK with *stopped
+/// set (and the grid unfinished).
 Status EvaluateGrid(const GeometricPath& path, const KinematicLimits& limits, int intervals,
-                    PathGrid* grid);
+                    const StopSignal* stop, PathGrid* grid, StopReason* stopped);
+
+/// Points, stages or pieces between checks of a StopSignal.
+inline constexpr int kStopInterval = 4096;
 
 /// One velocity/acceleration problem on the grid.
 struct VaRequest {
@@ -49,8 +55,9 @@ struct VaRequest {
   /// acceleration limits at s_k are multiplied by scale[k] (a local slow-down used by the jerk
   /// refinement: scaling x by c scales ṡ by √c and s̈ by about c).
   const Eigen::VectorXd* scale = nullptr;
-  int coast_start = 0;  ///< the first coast_start intervals have s̈ = 0
-  int coast_end = 0;    ///< and the last coast_end
+  int coast_start = 0;               ///< the first coast_start intervals have s̈ = 0
+  int coast_end = 0;                 ///< and the last coast_end
+  const StopSignal* stop = nullptr;  ///< checked every kStopInterval stages; may be null
 };
 
 enum class VaStatus {
@@ -59,10 +66,12 @@ enum class VaStatus {
   kStartTooSlow,     ///< x_start < min K_0 (the end speed cannot be reached)
   kEndTooFast,       ///< x_end is not admissible at s = 1 (K_N ∩ limits empty)
   kNotControllable,  ///< some K_k is empty, k < N
+  kStopped,          ///< request.stop said so (stop_reason)
 };
 
 struct VaProfile {
   VaStatus status = VaStatus::kOk;
+  StopReason stop_reason = StopReason::kNone;
   int failed_stage = -1;                    ///< the stage whose controllable set is empty
   double start_max = 0.0, start_min = 0.0;  ///< K_0 = [start_min, start_max] when not empty
   std::vector<double> x;                    ///< N + 1: ṡ² at s_k

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -49,12 +50,24 @@ std::string Share(const std::vector<ActiveConstraint>& active, ConstraintKind ki
          "%";
 }
 
+// A stop as the outcome, without a trajectory.
+TimeOptimalTrajectory Stopped(TimeOptimalTrajectory r, StopReason reason, const char* where) {
+  r.outcome = reason == StopReason::kDeadline ? TimeOptimalOutcome::kDeadline
+                                              : TimeOptimalOutcome::kCancelled;
+  r.message = std::string(reason == StopReason::kDeadline ? "deadline passed" : "cancelled") +
+              " during " + where;
+  r.duration = std::numeric_limits<double>::quiet_NaN();
+  r.time_law = PathTimeLaw();
+  return r;
+}
+
 void SetInfeasible(const internal::VaProfile& va, const internal::PathGrid& grid,
                    const TimeOptimalOptions& options, TimeOptimalTrajectory* r) {
   const std::string start = FormatDouble(options.start_path_speed);
   const std::string end = FormatDouble(options.end_path_speed);
   switch (va.status) {
     case internal::VaStatus::kOk:
+    case internal::VaStatus::kStopped:
       break;
     case internal::VaStatus::kStartTooFast:
       r->outcome = TimeOptimalOutcome::kInfeasibleStartSpeed;
@@ -134,6 +147,10 @@ const char* TimeOptimalOutcomeName(TimeOptimalOutcome outcome) {
       return "NOT_CONTROLLABLE";
     case TimeOptimalOutcome::kJerkLimitNotMet:
       return "JERK_LIMIT_NOT_MET";
+    case TimeOptimalOutcome::kCancelled:
+      return "CANCELLED";
+    case TimeOptimalOutcome::kDeadline:
+      return "DEADLINE";
   }
   return "UNKNOWN";
 }
@@ -255,10 +272,12 @@ StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
 
   const int N = options.grid_intervals;
   internal::PathGrid grid;
-  GEODESIC_RETURN_IF_ERROR(internal::EvaluateGrid(*path, limits, N, &grid));
+  StopReason stop = StopReason::kNone;
+  GEODESIC_RETURN_IF_ERROR(internal::EvaluateGrid(*path, limits, N, options.stop, &grid, &stop));
 
   TimeOptimalTrajectory r;
   r.path = path;
+  if (stop != StopReason::kNone) return Stopped(std::move(r), stop, "the path evaluation");
   r.grid.resize(N + 1);
   for (int k = 0; k <= N; ++k) r.grid[k] = grid.s(k);
   const double x_start = options.start_path_speed * options.start_path_speed;
@@ -282,7 +301,11 @@ StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
   internal::VaRequest request;
   request.x_start = x_start;
   request.x_end = x_end;
+  request.stop = options.stop;
   internal::SolveVa(grid, limits, request, &ws, &va);
+  if (va.status == internal::VaStatus::kStopped) {
+    return Stopped(std::move(r), va.stop_reason, "the reachability passes");
+  }
   if (va.status != internal::VaStatus::kOk) {
     SetInfeasible(va, grid, options, &r);
     return r;
@@ -304,7 +327,11 @@ StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
     internal::CheckSettings settings;
     settings.interior = options.check_points_per_piece;
     settings.va_grid = &grid;
+    settings.stop = options.stop;
     GEODESIC_RETURN_IF_ERROR(internal::CheckTimeLaw(*path, limits, va_law, N, settings, &report));
+    if (report.stop_reason != StopReason::kNone) {
+      return Stopped(std::move(r), report.stop_reason, "the dense check");
+    }
     r.outcome = TimeOptimalOutcome::kOptimal;
     r.time_law = std::move(va_law);
     r.duration = r.optimal_duration;
@@ -325,6 +352,9 @@ StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
   r.jerk_iterations = jerk.iterations;
   r.time_stretch = jerk.stretch;
   r.acceleration_scale = jerk.acceleration_scale;
+  if (jerk.stop_reason != StopReason::kNone) {
+    return Stopped(std::move(r), jerk.stop_reason, "the jerk refinement");
+  }
   if (!jerk.met) {
     r.outcome = TimeOptimalOutcome::kJerkLimitNotMet;
     r.message = "jerk limits not met: " + jerk.message;
