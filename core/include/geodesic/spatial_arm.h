@@ -92,6 +92,8 @@ class SpatialArm final : public Robot {
   /// End-effector position (the origin of end_effector_link) in the base_link frame, metres.
   /// q: dof() entries.
   Eigen::Vector3d EndEffectorPosition(const VectorRef& q) const override;
+  /// End-effector orientation: the rotation from the end_effector_link frame to the base frame.
+  Eigen::Matrix3d EndEffectorRotation(const VectorRef& q) const;
 
   /// Joint-origin positions along the chain in the base_link frame, metres: the base_link
   /// origin first, then the origin of every chain joint, then the end effector (dof() + 2
@@ -157,6 +159,8 @@ class SpatialArm final : public Robot {
   // Forward kinematics into ws: body poses, axis twists, J_v, J_ω, the end effector and, with
   // `inertias`, every body's world inertia and the composites.
   void Forward(const VectorRef& q, bool inertias, internal::SpatialArmWorkspace* ws) const;
+  // End-effector position, and its orientation into *rotation.
+  Eigen::Vector3d EndEffectorPose(const VectorRef& q, Eigen::Matrix3d* rotation) const;
 
   std::string name_;
   std::string base_link_;
@@ -166,6 +170,7 @@ class SpatialArm final : public Robot {
   JointLimits limits_;
   std::vector<Body> bodies_;
   Eigen::Vector3d ee_in_last_ = Eigen::Vector3d::Zero();  // end effector in the last body's frame
+  Eigen::Matrix3d ee_rot_in_last_ = Eigen::Matrix3d::Identity();
 };
 
 /// Names of the built-in real arms, embedded in the library: "ur5e", "ur5", "panda", "iiwa14"

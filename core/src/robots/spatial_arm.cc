@@ -241,6 +241,17 @@ SpatialArm::BodyInertia SpatialArm::body_inertia(int i) const {
 }
 
 Eigen::Vector3d SpatialArm::EndEffectorPosition(const VectorRef& q) const {
+  Eigen::Matrix3d r;
+  return EndEffectorPose(q, &r);
+}
+
+Eigen::Matrix3d SpatialArm::EndEffectorRotation(const VectorRef& q) const {
+  Eigen::Matrix3d r;
+  EndEffectorPose(q, &r);
+  return r;
+}
+
+Eigen::Vector3d SpatialArm::EndEffectorPose(const VectorRef& q, Eigen::Matrix3d* rotation) const {
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int i = 0; i < dof(); ++i) {
@@ -254,6 +265,7 @@ Eigen::Vector3d SpatialArm::EndEffectorPosition(const VectorRef& q) const {
       r = r_joint * AxisRotation(b.axis, std::sin(q[i]), std::cos(q[i]));
     }
   }
+  *rotation = r * ee_rot_in_last_;
   return p + r * ee_in_last_;
 }
 

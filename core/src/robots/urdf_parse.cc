@@ -445,6 +445,7 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
     if (l.name == options.end_effector_link) {
       if (item.body != n - 1) return InternalError("end effector is not on the last chain body");
       arm->ee_in_last_ = item.in_body.pos;
+      arm->ee_rot_in_last_ = item.in_body.rot;
       ee_seen = true;
     }
     for (const urdf::JointSharedPtr& j : l.child_joints) {
