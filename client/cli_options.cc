@@ -1,7 +1,9 @@
 #include "cli_options.h"
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "channel.h"
 #include "output_format.h"
@@ -58,8 +60,15 @@ void AddModelOptions(CLI::App* app, ModelOptions* options) {
          "Use a paper example for every input not given explicitly: " + PaperExamplesHelp())
       ->check(CLI::IsMember({"a", "b", "c"}));
   app->add_option("--robot", options->robot,
-                  "Built-in robot name (see `geodesic robots`); default planar2r unless "
-                  "--lengths or --example is given");
+                  "Built-in robot name: planar2r, planar3r, ur5e, ur5, panda, iiwa14 (see "
+                  "`geodesic robots`); default planar2r unless --lengths, --urdf or --example is "
+                  "given");
+  app->add_option("--urdf", options->urdf,
+                  "A robot from a URDF file (with --ee-link): the chain of joints from the base "
+                  "link down to the end-effector link");
+  app->add_option("--ee-link", options->ee_link, "End-effector link of the --urdf robot");
+  app->add_option("--base-link", options->base_link,
+                  "Base link of the --urdf robot's chain; default the URDF's root");
   app->add_option("--lengths", options->lengths,
                   "Planar chain instead of a built-in robot: link lengths, metres, "
                   "comma-separated (e.g. 1,1)");
@@ -68,12 +77,19 @@ void AddModelOptions(CLI::App* app, ModelOptions* options) {
                   "default 1 per link");
   app->add_option("--metric", options->metric,
                   "Metric on joint space: arc-length (end-effector path length), kinetic "
-                  "(kinetic energy), combined (c*arc-length + d*kinetic); default kinetic")
-      ->check(CLI::IsMember({"arc-length", "kinetic", "combined"}));
+                  "(kinetic energy), combined (c*arc-length + d*kinetic), pose (end-effector "
+                  "position and orientation, rotation weighted by --rho); default kinetic")
+      ->check(CLI::IsMember({"arc-length", "kinetic", "combined", "pose"}));
   app->add_option("--c", options->c, "Weight of the arc-length metric in --metric combined, >= 0")
       ->capture_default_str();
   app->add_option("--d", options->d, "Weight of the kinetic metric in --metric combined, >= 0")
       ->capture_default_str();
+  app->add_option("--rho", options->rho,
+                  "Metres per radian weighing rotation against translation in --metric pose, > 0")
+      ->capture_default_str();
+  app->add_option("--armature", options->armature,
+                  "Rotor inertia reflected to each joint, kg m^2, comma-separated (one per "
+                  "joint), added to M's diagonal (kinetic and combined metrics)");
   app->add_flag("--degrees", options->degrees,
                 "Angles (configurations, limits) in degrees and rates in deg/s instead of "
                 "radians and rad/s. Output is always in radians");
@@ -95,14 +111,52 @@ bool VectorFlag(const ModelOptions& options, const std::string& flag, const std:
   return false;
 }
 
+namespace {
+
+bool ReadFile(const std::string& path, std::string* text, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = "--urdf: cannot read " + path;
+    return false;
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  *text = buffer.str();
+  return true;
+}
+
+}  // namespace
+
 bool BuildRobotAndMetric(const ModelOptions& options, geodesic::v1::Robot* robot,
                          geodesic::v1::Metric* metric, std::string* error) {
   const PaperExample* example = options.Example();
-  if (options.Given("--lengths")) {
-    if (options.Given("--robot")) {
-      *error = "--robot and --lengths are exclusive: give a built-in name or a planar chain";
+  const int sources = static_cast<int>(options.Given("--robot")) +
+                      static_cast<int>(options.Given("--lengths")) +
+                      static_cast<int>(options.Given("--urdf"));
+  if (sources > 1) {
+    *error =
+        "--robot, --lengths and --urdf are exclusive: give a built-in name, a planar chain "
+        "or a URDF file";
+    return false;
+  }
+  if (options.Given("--masses") && !options.Given("--lengths")) {
+    *error = "--masses needs --lengths (a planar chain)";
+    return false;
+  }
+  if ((options.Given("--ee-link") || options.Given("--base-link")) && !options.Given("--urdf")) {
+    *error = "--ee-link and --base-link belong to --urdf";
+    return false;
+  }
+  if (options.Given("--urdf")) {
+    if (!options.Given("--ee-link")) {
+      *error = "--urdf needs --ee-link (the end-effector link)";
       return false;
     }
+    geodesic::v1::UrdfModel* urdf = robot->mutable_urdf();
+    if (!ReadFile(options.urdf, urdf->mutable_urdf_xml(), error)) return false;
+    urdf->set_end_effector_link(options.ee_link);
+    urdf->set_base_link(options.base_link);
+  } else if (options.Given("--lengths")) {
     std::optional<std::vector<double>> lengths =
         ParseVector(options.lengths, "--lengths", false, error);
     if (!lengths) return false;
@@ -116,10 +170,6 @@ bool BuildRobotAndMetric(const ModelOptions& options, geodesic::v1::Robot* robot
     for (double l : *lengths) chain->add_link_lengths(l);
     for (double m : masses) chain->add_tip_masses(m);
   } else {
-    if (options.Given("--masses")) {
-      *error = "--masses needs --lengths (a planar chain)";
-      return false;
-    }
     robot->set_builtin_name(options.Given("--robot") ? options.robot
                             : example != nullptr     ? example->robot
                                                      : std::string("planar2r"));
@@ -132,6 +182,9 @@ bool BuildRobotAndMetric(const ModelOptions& options, geodesic::v1::Robot* robot
     metric->set_kind(geodesic::v1::METRIC_KIND_ARC_LENGTH);
   } else if (kind == "kinetic") {
     metric->set_kind(geodesic::v1::METRIC_KIND_KINETIC);
+  } else if (kind == "pose") {
+    metric->set_kind(geodesic::v1::METRIC_KIND_POSE);
+    metric->set_rho(options.rho);
   } else {
     metric->set_kind(geodesic::v1::METRIC_KIND_COMBINED);
     metric->set_c(options.Given("--c") ? options.c : example != nullptr ? example->c : 1.0);
@@ -140,6 +193,16 @@ bool BuildRobotAndMetric(const ModelOptions& options, geodesic::v1::Robot* robot
   if (kind != "combined" && (options.Given("--c") || options.Given("--d"))) {
     *error = "--c and --d weight --metric combined; the " + kind + " metric has no weights";
     return false;
+  }
+  if (kind != "pose" && options.Given("--rho")) {
+    *error = "--rho weighs rotation in --metric pose";
+    return false;
+  }
+  if (options.Given("--armature")) {
+    std::optional<std::vector<double>> armature =
+        ParseVector(options.armature, "--armature", false, error);
+    if (!armature) return false;
+    for (double a : *armature) metric->add_armature(a);
   }
   return true;
 }
@@ -174,6 +237,8 @@ std::string DescribeQuery(const geodesic::v1::Robot& robot, const geodesic::v1::
     std::vector<double> lengths(robot.planar().link_lengths().begin(),
                                 robot.planar().link_lengths().end());
     out = "planar chain, lengths " + FormatVector(lengths, 6);
+  } else if (robot.has_urdf()) {
+    out = "URDF robot, end effector " + robot.urdf().end_effector_link();
   } else {
     out = robot.builtin_name();
   }
@@ -187,6 +252,9 @@ std::string DescribeQuery(const geodesic::v1::Robot& robot, const geodesic::v1::
     case geodesic::v1::METRIC_KIND_COMBINED:
       out += ", combined metric c = " + FormatNumber(metric.c(), 6) +
              ", d = " + FormatNumber(metric.d(), 6);
+      break;
+    case geodesic::v1::METRIC_KIND_POSE:
+      out += ", pose metric rho = " + FormatNumber(metric.rho(), 6) + " m/rad";
       break;
     default:
       break;

@@ -32,13 +32,16 @@ struct ConnectionOptions {
 void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, bool with_format,
                           bool with_repeat);
 
-/// --example, --robot | --lengths/--masses, --metric/--c/--d, --degrees.
+/// --example, --robot | --lengths/--masses | --urdf/--ee-link/--base-link,
+/// --metric/--c/--d/--rho/--armature, --degrees.
 struct ModelOptions {
   std::string example;  ///< "", "a", "b", "c"
   std::string robot;    ///< built-in name
   std::string lengths, masses;
-  std::string metric;  ///< arc-length | kinetic | combined
-  double c = 1.0, d = 1.0;
+  std::string urdf, ee_link, base_link;  ///< URDF file and its chain's links
+  std::string metric;                    ///< arc-length | kinetic | combined | pose
+  double c = 1.0, d = 1.0, rho = 1.0;
+  std::string armature;
   bool degrees = false;
 
   CLI::App* app = nullptr;  ///< to ask which flags were given explicitly

@@ -79,6 +79,7 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
     if (response.has_samples()) AppendSamples(response.samples(), &trajectory);
     if (response.has_summary()) {
       summary = response.summary();
+      SetChain(summary.chain(), &trajectory);
       have_summary = true;
     }
   }

@@ -129,6 +129,7 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
     if (response.has_samples()) AppendSamples(response.samples(), &trajectory);
     if (response.has_summary()) {
       summary = response.summary();
+      SetChain(summary.chain(), &trajectory);
       have_summary = true;
     }
   }

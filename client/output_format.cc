@@ -24,8 +24,8 @@ std::string FormatVector(const std::vector<double>& values, int digits) {
 void WriteTrajectoryCsv(const Trajectory& trajectory, std::ostream& out) {
   const int n = trajectory.dof;
   out << "t";
-  for (int i = 0; i < n; ++i) out << ",q" << i;
-  for (int i = 0; i < n; ++i) out << ",qd" << i;
+  for (int i = 0; i < n; ++i) out << ",q." << trajectory.JointName(i);
+  for (int i = 0; i < n; ++i) out << ",qd." << trajectory.JointName(i);
   out << ",x,y,z,speed\n";
   for (const TrajectoryPoint& p : trajectory.points) {
     out << FormatNumber(p.t, 17);
@@ -51,8 +51,12 @@ void WriteTrajectoryTable(const Trajectory& trajectory, int max_rows, std::ostre
     for (size_t k = 0; k < m; ++k) rows.push_back(k * (count - 1) / (m - 1));
   }
   std::vector<std::string> header = {"t [s]"};
-  for (int i = 0; i < n; ++i) header.push_back("q" + std::to_string(i) + " [rad]");
-  for (int i = 0; i < n; ++i) header.push_back("qd" + std::to_string(i) + " [rad/s]");
+  for (int i = 0; i < n; ++i) {
+    header.push_back("q." + trajectory.JointName(i) + " [" + trajectory.JointUnit(i) + "]");
+  }
+  for (int i = 0; i < n; ++i) {
+    header.push_back("qd." + trajectory.JointName(i) + " [" + trajectory.JointUnit(i) + "/s]");
+  }
   const bool ee = trajectory.has_end_effector();
   if (ee) {
     header.push_back("x [m]");
@@ -60,7 +64,9 @@ void WriteTrajectoryTable(const Trajectory& trajectory, int max_rows, std::ostre
     header.push_back("z [m]");
   }
   header.push_back("speed");
-  constexpr int kWidth = 13;
+  int width = 13;
+  for (const std::string& h : header) width = std::max(width, static_cast<int>(h.size()) + 2);
+  const int kWidth = width;
   for (const std::string& h : header) out << std::setw(kWidth) << h;
   out << '\n';
   for (size_t r : rows) {

@@ -10,9 +10,9 @@
 
 namespace geodesic::cli {
 
-/// CSV with header "t,q0..q{n-1},qd0..qd{n-1},x,y,z,speed" (t s, q rad, qd rad/s, x y z m,
-/// speed = metric speed), one row per sample, every number with 17 significant digits so that a
-/// reader recovers the doubles exactly.
+/// CSV with header "t,q.<joint>...,qd.<joint>...,x,y,z,speed" (joints by name in the order of q;
+/// t s, q rad or m, qd rad/s or m/s, x y z m, speed = metric speed), one row per sample, every
+/// number with 17 significant digits so that a reader recovers the doubles exactly.
 void WriteTrajectoryCsv(const Trajectory& trajectory, std::ostream& out);
 
 /// An aligned table of at most max_rows samples (evenly spaced, always first and last), with

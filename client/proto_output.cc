@@ -21,6 +21,17 @@ void AppendSamples(const geodesic::v1::SampleBatch& batch, Trajectory* trajector
   }
 }
 
+void SetChain(const geodesic::v1::ChainInfo& chain, Trajectory* trajectory) {
+  trajectory->joint_names.clear();
+  trajectory->joint_units.clear();
+  for (const geodesic::v1::Joint& j : chain.joints()) {
+    trajectory->joint_names.push_back(j.name());
+    trajectory->joint_units.push_back(j.type() == geodesic::v1::JOINT_TYPE_PRISMATIC ? "m" : "rad");
+  }
+  // URDF arms name their base link; planar arms move in the x-y plane.
+  trajectory->spatial = !chain.base_link().empty();
+}
+
 std::string ToJsonLine(const google::protobuf::Message& message) {
   google::protobuf::util::JsonPrintOptions options;
   options.add_whitespace = false;

@@ -16,6 +16,9 @@ namespace geodesic::cli {
 /// Appends a batch's samples; speed = √speed_sq.
 void AppendSamples(const geodesic::v1::SampleBatch& batch, Trajectory* trajectory);
 
+/// Joint names, units and whether the arm is spatial, from an answer's chain info.
+void SetChain(const geodesic::v1::ChainInfo& chain, Trajectory* trajectory);
+
 /// The message in protobuf's canonical JSON mapping (MessageToJsonString) on one line, fields
 /// with default values included so that t = 0 or q = 0 entries are explicit.
 std::string ToJsonLine(const google::protobuf::Message& message);

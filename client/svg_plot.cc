@@ -277,13 +277,14 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
   PlotPanel angles = MakePanel("Joint angles", "t [s]", "joint angle q [rad]");
   PlotPanel rates = MakePanel("Joint rates", "t [s]", "joint rate q\u0307 [rad/s]");
   for (int i = 0; i < n; ++i) {
-    PlotSeries q{"q" + std::to_string(i) + " (joint " + std::to_string(i + 1) + ")",
+    const std::string name = trajectory.JointName(i);
+    PlotSeries q{"q" + std::to_string(i) + " (" + name + ")",
                  "q" + std::to_string(i),
                  t,
                  {},
                  kPalette[i % kPaletteSize],
                  false};
-    PlotSeries qd{"qd" + std::to_string(i) + " (joint " + std::to_string(i + 1) + ")",
+    PlotSeries qd{"qd" + std::to_string(i) + " (" + name + ")",
                   "qd" + std::to_string(i),
                   t,
                   {},
@@ -299,24 +300,43 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
   std::vector<PlotPanel> panels = {std::move(angles), std::move(rates)};
 
   if (trajectory.has_end_effector()) {
-    PlotPanel path = MakePanel("End-effector path", "x [m]", "y [m]");
-    path.equal_aspect = true;
-    path.mark_endpoints = true;
-    PlotSeries geo{"geodesic", "ee", {}, {}, kPalette[0], false};
-    for (const TrajectoryPoint& p : trajectory.points) {
-      geo.x.push_back(p.ee[0]);
-      geo.y.push_back(p.ee[1]);
+    // Planar arms: the x-y plane. Spatial arms: a top view (x-y) and a side view (x-z).
+    struct Projection {
+      const char* title;
+      const char* y_label;
+      int axis;         // the coordinate on the vertical axis
+      const char* tag;  // data-series suffix
+    };
+    std::vector<Projection> projections = {{"End-effector path", "y [m]", 1, ""}};
+    if (trajectory.spatial) {
+      projections = {{"End-effector path, top view (x-y)", "y [m]", 1, ""},
+                     {"End-effector path, side view (x-z)", "z [m]", 2, "-side"}};
     }
-    path.series.push_back(std::move(geo));
-    if (!trajectory.baseline_ee.empty()) {
-      PlotSeries base{"joint interpolation (baseline)", "baseline-ee", {}, {}, kPalette[3], true};
-      for (const auto& e : trajectory.baseline_ee) {
-        base.x.push_back(e[0]);
-        base.y.push_back(e[1]);
+    for (const Projection& view : projections) {
+      PlotPanel path = MakePanel(view.title, "x [m]", view.y_label);
+      path.equal_aspect = true;
+      path.mark_endpoints = true;
+      PlotSeries geo{"geodesic", std::string("ee") + view.tag, {}, {}, kPalette[0], false};
+      for (const TrajectoryPoint& p : trajectory.points) {
+        geo.x.push_back(p.ee[0]);
+        geo.y.push_back(p.ee[static_cast<size_t>(view.axis)]);
       }
-      path.series.push_back(std::move(base));
+      path.series.push_back(std::move(geo));
+      if (!trajectory.baseline_ee.empty()) {
+        PlotSeries base{"joint interpolation (baseline)",
+                        std::string("baseline-ee") + view.tag,
+                        {},
+                        {},
+                        kPalette[3],
+                        true};
+        for (const auto& e : trajectory.baseline_ee) {
+          base.x.push_back(e[0]);
+          base.y.push_back(e[static_cast<size_t>(view.axis)]);
+        }
+        path.series.push_back(std::move(base));
+      }
+      panels.push_back(std::move(path));
     }
-    panels.push_back(std::move(path));
   }
 
   PlotPanel speed = MakePanel("Metric speed (constant along a geodesic)", "t [s]",
@@ -331,7 +351,8 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
 
 int ExpectedCurveCount(const Trajectory& trajectory) {
   int count = 2 * trajectory.dof + 1;
-  if (trajectory.has_end_effector()) count += trajectory.baseline_ee.empty() ? 1 : 2;
+  const int views = trajectory.spatial ? 2 : 1;
+  if (trajectory.has_end_effector()) count += views * (trajectory.baseline_ee.empty() ? 1 : 2);
   return count;
 }
 

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace geodesic::cli {
@@ -21,11 +22,27 @@ struct TrajectoryPoint {
 
 struct Trajectory {
   int dof = 0;
+  /// Joint names and units ("rad", "m") in the order of q, from the answer's chain info; empty
+  /// when unknown (then the columns are q0, q1, ...).
+  std::vector<std::string> joint_names;
+  std::vector<std::string> joint_units;
+  /// A spatial arm: its end effector moves in 3-D (drawn in two projections).
+  bool spatial = false;
   std::vector<TrajectoryPoint> points;
   /// End-effector path of the joint-interpolation baseline q0 -> q1 (paper Fig. 3b); may be empty.
   std::vector<std::array<double, 3>> baseline_ee;
 
   bool has_end_effector() const { return !points.empty() && std::isfinite(points.front().ee[0]); }
+  /// Name of joint i: its model name, or "q<i>" when unknown.
+  std::string JointName(int i) const {
+    return static_cast<size_t>(i) < joint_names.size() ? joint_names[static_cast<size_t>(i)]
+                                                       : "q" + std::to_string(i);
+  }
+  /// Unit of joint i's position: "rad" or "m".
+  std::string JointUnit(int i) const {
+    return static_cast<size_t>(i) < joint_units.size() ? joint_units[static_cast<size_t>(i)]
+                                                       : "rad";
+  }
 };
 
 }  // namespace geodesic::cli

@@ -284,6 +284,10 @@ grpc::Status GeodesicServiceImpl::EvaluateMetric(grpc::ServerContext* context,
           response->set_message(definite.message());
         }
         PointToProto(call.model.robot->EndEffectorPosition(q), response->mutable_end_effector());
+        for (const Eigen::Vector3d& p : call.model.robot->ChainPoints(q)) {
+          PointToProto(p, response->add_chain_points());
+        }
+        ChainInfoToProto(*call.model.robot, response->mutable_chain());
         response->set_description(metric.Describe());
         call.log.Set("outcome", std::string(definite.ok() ? "POSITIVE_DEFINITE" : "SINGULAR"));
         return grpc::Status::OK;

@@ -125,7 +125,8 @@ def read_csv(text):
 
 class CaseACsv(WithServer):
     def check_straight_constant_speed(self, header, rows):
-        self.assertEqual(header, ["t", "q0", "q1", "qd0", "qd1", "x", "y", "z", "speed"])
+        self.assertEqual(header, ["t", "q.joint1", "q.joint2", "qd.joint1", "qd.joint2", "x", "y",
+                                  "z", "speed"])
         t0, x0, y0 = rows[0][0], rows[0][5], rows[0][6]
         t1, x1, y1 = rows[-1][0], rows[-1][5], rows[-1][6]
         for t, q0, q1, _, _, x, y, z, speed in rows:
@@ -233,6 +234,67 @@ class Svg(WithServer):
     def test_unwritable_plot_path(self):
         r = self.cli("shoot", "--example", "a", "--plot", "/nonexistent-dir/x.svg", expect=6)
         self.assertIn("cannot write /nonexistent-dir/x.svg", r.stderr)
+
+
+PANDA_URDF = os.path.join(HERE, "..", "..", "core", "robots", "panda.urdf")
+
+
+class RealArms(WithServer):
+    """The real arms: by name and from a URDF file, joints named after the model."""
+
+    def test_solve_ur5e_by_name_names_its_joints(self):
+        header, rows = read_csv(self.cli(
+            "solve", "--robot", "ur5e", "--metric", "kinetic", "--q0", "0,-1.2,1.5,-1,1.2,0",
+            "--q1", "0.5,-1,1.2,-0.8,1.4,0.3", "--nodes", "24", "--format", "csv").stdout)
+        names = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
+                 "wrist_2_joint", "wrist_3_joint"]
+        self.assertEqual(header, ["t"] + ["q." + n for n in names] + ["qd." + n for n in names] +
+                         ["x", "y", "z", "speed"])
+        self.assertAlmostEqual(rows[-1][1], 0.5, delta=1e-8)
+        # A spatial arm: the end effector leaves the x-y plane.
+        self.assertGreater(max(abs(r[15]) for r in rows), 0.05)
+
+    def test_urdf_file_gives_the_same_answer_as_the_builtin(self):
+        common = ["--metric", "kinetic", "--q0", "0,0.2,0,-1.5,0,1.8,0.5", "--qd0",
+                  "0.3,0,0.2,0,0.1,0,0.4", "--t-final", "0.5", "--format", "csv"]
+        _, by_name = read_csv(self.cli("shoot", "--robot", "panda", *common).stdout)
+        _, from_file = read_csv(self.cli("shoot", "--urdf", PANDA_URDF, "--ee-link",
+                                         "panda_hand_tcp", *common).stdout)
+        self.assertEqual(by_name, from_file)
+
+    def test_metric_of_a_real_arm(self):
+        out = self.cli("metric", "--robot", "iiwa14", "--q", "0,0.5,0,-1,0,1,0",
+                       "--format", "json").stdout
+        r = json.loads(out)
+        self.assertEqual(r["g"]["rows"], 7)
+        self.assertTrue(r["positiveDefinite"])
+        self.assertEqual(len(r["chainPoints"]), 9)  # base, 7 joints, end effector
+        self.assertEqual(r["chain"]["endEffectorLink"], "iiwa_link_ee")
+
+    def test_pose_metric_plot_has_two_projections(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "ur5e.svg")
+            self.cli("shoot", "--robot", "ur5e", "--metric", "pose", "--rho", "0.5",
+                     "--q0", "0.3,-1.2,1.5,-1,1.2,0.4", "--qd0", "0.2,-0.1,0.15,0.1,-0.2,0.3",
+                     "--plot", path)
+            root, cs = curves(path)
+            ids = [c.get("data-series") for c in cs]
+            self.assertIn("ee", ids)
+            self.assertIn("ee-side", ids)
+            self.assertIn("baseline-ee-side", ids)
+            texts = [t.text for t in root.iter("{http://www.w3.org/2000/svg}text")]
+            self.assertIn("z [m]", texts)
+            self.assertIn("q0 (shoulder_pan_joint)", texts)
+
+    def test_bad_urdf_and_missing_file(self):
+        r = self.cli("shoot", "--urdf", PANDA_URDF, "--ee-link", "no_link", "--q0",
+                     "0,0,0,0,0,0,0", "--qd0", "0,0,0,0,0,0,0", expect=EXIT_SERVER)
+        self.assertIn("robot.urdf.end_effector_link", r.stderr)
+        r = self.cli("shoot", "--urdf", "/nonexistent.urdf", "--ee-link", "x", "--q0", "0",
+                     "--qd0", "0", expect=EXIT_USAGE)
+        self.assertIn("cannot read /nonexistent.urdf", r.stderr)
+        r = self.cli("shoot", "--urdf", PANDA_URDF, "--q0", "0", "--qd0", "0", expect=EXIT_USAGE)
+        self.assertIn("--ee-link", r.stderr)
 
 
 class ExitCodes(WithServer):

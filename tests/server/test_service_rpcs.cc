@@ -10,6 +10,7 @@
 #include "geodesic/planar_arm.h"
 #include "geodesic/robot_metric.h"
 #include "geodesic/shooting.h"
+#include "geodesic/spatial_arm.h"
 #include "geodesic/two_point.h"
 #include "server_test_util.h"
 
@@ -364,6 +365,88 @@ TEST(ShootRpc, PlanarChainEqualsBuiltinWithSameParameters) {
   const auto sa = CollectSamples(a.messages), sb = CollectSamples(b.messages);
   ASSERT_EQ(sa.size(), sb.size());
   for (size_t i = 0; i < sa.size(); ++i) EXPECT_EQ(sa[i].q(1), sb[i].q(1));
+}
+
+}  // namespace
+}  // namespace geodesic::server::testing
+
+namespace geodesic::server::testing {
+namespace {
+
+v1::ShootRequest PandaShoot() {
+  v1::ShootRequest r;
+  r.mutable_robot()->set_builtin_name("panda");
+  r.mutable_metric()->set_kind(v1::METRIC_KIND_KINETIC);
+  for (double q : {0.0, 0.2, 0.0, -1.5, 0.0, 1.8, 0.5}) r.add_q0(q);
+  for (double v : {0.3, 0.0, 0.2, 0.0, 0.1, 0.0, 0.4}) r.add_qd0(v);
+  r.set_t_final(0.5);
+  r.mutable_sampling()->set_count(11);
+  return r;
+}
+
+// A URDF sent as text is the same robot as the built-in made from the same file: the same
+// samples, bit for bit, the same joints, and the answer lists the chain.
+TEST(UrdfRpc, UrdfTextEqualsTheBuiltinArm) {
+  TestServer ts;
+  const v1::ShootRequest builtin = PandaShoot();
+  v1::ShootRequest urdf = builtin;
+  urdf.mutable_robot()->mutable_urdf()->set_urdf_xml(std::string(BuiltinSpatialArmUrdf("panda")));
+  urdf.mutable_robot()->mutable_urdf()->set_end_effector_link("panda_hand_tcp");
+  const auto a = CallShoot(ts.stub.get(), builtin);
+  for (int repeat = 0; repeat < 2; ++repeat) {  // the second one comes from the cache
+    const auto b = CallShoot(ts.stub.get(), urdf);
+    ASSERT_TRUE(a.status.ok() && b.status.ok()) << b.status.error_message();
+    const auto sa = CollectSamples(a.messages), sb = CollectSamples(b.messages);
+    ASSERT_EQ(sa.size(), sb.size());
+    for (size_t i = 0; i < sa.size(); ++i) {
+      for (int j = 0; j < 7; ++j) EXPECT_EQ(sa[i].q(j), sb[i].q(j));
+      EXPECT_EQ(sa[i].ee().z(), sb[i].ee().z());
+    }
+    const v1::ChainInfo& chain = b.messages.back().summary().chain();
+    EXPECT_EQ(chain.dof(), 7);
+    EXPECT_EQ(chain.joints(6).name(), "panda_joint7");
+    EXPECT_EQ(chain.end_effector_link(), "panda_hand_tcp");
+  }
+}
+
+// The caps protect the server: a 10 MB URDF and one of 10⁵ links are refused with the field
+// named, and the server goes on serving.
+TEST(UrdfRpc, ServerSurvivesHugeUrdfs) {
+  ServerOptions options;
+  options.listen_address = "127.0.0.1:0";
+  options.max_request_bytes = 64L << 20;  // let the texts reach the URDF caps
+  auto server = GeodesicServer::Start(options);
+  ASSERT_TRUE(server.ok()) << server.status().ToString();
+  grpc::ChannelArguments args;
+  args.SetMaxSendMessageSize(64 << 20);
+  auto channel = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string((*server)->port()),
+                                           grpc::InsecureChannelCredentials(), args);
+  auto stub = v1::GeodesicService::NewStub(channel);
+
+  v1::ShootRequest big = PandaShoot();
+  big.mutable_robot()->mutable_urdf()->set_urdf_xml(std::string(BuiltinSpatialArmUrdf("panda")) +
+                                                    "<!--" + std::string(10u << 20, 'x') + "-->");
+  big.mutable_robot()->mutable_urdf()->set_end_effector_link("panda_hand_tcp");
+  const auto r1 = CallShoot(stub.get(), big);
+  EXPECT_EQ(r1.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  ASSERT_EQ(FieldViolations(r1.status).size(), 1u);
+  EXPECT_EQ(FieldViolations(r1.status)[0].first, "robot.urdf.urdf_xml");
+
+  std::string chain = "<robot name='long'><link name='l0'/>";
+  for (int i = 1; i <= 100000; ++i) {
+    const std::string k = std::to_string(i), parent = std::to_string(i - 1);
+    chain += "<link name='l" + k + "'/><joint name='j" + k + "' type='fixed'><parent link='l" +
+             parent + "'/><child link='l" + k + "'/></joint>";
+  }
+  v1::ShootRequest many = PandaShoot();
+  many.mutable_robot()->mutable_urdf()->set_urdf_xml(chain + "</robot>");
+  many.mutable_robot()->mutable_urdf()->set_end_effector_link("l100000");
+  const auto r2 = CallShoot(stub.get(), many);
+  EXPECT_EQ(r2.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(r2.status.error_message().find("cap"), std::string::npos) << r2.status.error_message();
+
+  const auto ok = CallShoot(stub.get(), PandaShoot());
+  EXPECT_TRUE(ok.status.ok()) << ok.status.error_message();
 }
 
 }  // namespace
