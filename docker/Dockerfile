@@ -60,6 +60,9 @@ RUN printf '%s\n' 'path-exclude=/usr/share/doc/*' 'path-include=/usr/share/doc/*
       --shell /usr/sbin/nologin geodesic
 
 COPY --from=build /out/bin/ /usr/local/bin/
+# The built-in real arms' URDFs (compiled into the server too) with their provenance and
+# licence notes, for clients that want to send or inspect them.
+COPY core/robots/ /usr/share/geodesic/robots/
 
 # Numeric, so that Kubernetes' runAsNonRoot can verify it without reading /etc/passwd.
 USER 10001:10001

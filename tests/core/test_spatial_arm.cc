@@ -21,6 +21,8 @@
 #include "core/test_util.h"
 #include "geodesic/metric.h"
 #include "geodesic/planar_arm.h"
+#include "geodesic/robot_metric.h"
+#include "geodesic/shooting.h"
 #include "geodesic/spatial_arm.h"
 
 namespace geodesic {
@@ -497,6 +499,42 @@ TEST(SpatialArm, PlanarUrdfArmsReproducePlanarArmMetrics) {
       EXPECT_LT((rot.g - Eigen::MatrixXd::Ones(n, n)).cwiseAbs().maxCoeff(), 1e-15);
       for (const Eigen::MatrixXd& d : rot.dg) EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-15);
       for (const Eigen::MatrixXd& d : rot.d2g) EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-15);
+    }
+  }
+}
+
+// The paper's three cases (Zhang & Zhou: 2R arc-length and kinetic from q0 = (π/6, 2π/3),
+// q̇0 = (1, 1); 3R with c = d = 1 from q0 = 0, q̇0 = (1, 1, 1)) shot on the URDF arms and on
+// PlanarArm: the same geodesics.
+TEST(SpatialArm, PlanarUrdfArmsReproduceThePapersCases) {
+  struct Case {
+    int n;
+    MetricSpec spec;
+    double t_final;
+  };
+  const Case cases[] = {{2, MetricSpec::ArcLength(), 1.2},
+                        {2, MetricSpec::Kinetic(), 3.0},
+                        {3, MetricSpec::Combined(1.0, 1.0), 3.0}};
+  for (const Case& c : cases) {
+    UrdfOptions o;
+    o.end_effector_link = "tip";
+    const RobotPtr urdf_arm = *SpatialArm::FromUrdf(PlanarUrdf(c.n), o);
+    const RobotPtr planar = c.n == 2 ? RobotPtr(PaperPlanar2R()) : RobotPtr(PaperPlanar3R());
+    ShootingProblem problem;
+    problem.q0 = Eigen::VectorXd::Zero(c.n);
+    if (c.n == 2) problem.q0 << std::numbers::pi / 6, 2 * std::numbers::pi / 3;
+    problem.qd0 = Eigen::VectorXd::Ones(c.n);
+    problem.t_final = c.t_final;
+    problem.sampling = Sampling::Count(31);
+    const auto a = Shoot(**MakeRobotMetric(urdf_arm, c.spec), problem);
+    const auto b = Shoot(**MakeRobotMetric(planar, c.spec), problem);
+    ASSERT_THAT(a, IsOk());
+    ASSERT_THAT(b, IsOk());
+    ASSERT_EQ(a->outcome, ShootingOutcome::kCompleted) << a->message;
+    ASSERT_EQ(a->samples.size(), b->samples.size());
+    for (size_t i = 0; i < a->samples.size(); ++i) {
+      EXPECT_LT((a->samples[i].q - b->samples[i].q).lpNorm<Eigen::Infinity>(), 1e-10) << i;
+      EXPECT_LT((a->samples[i].ee - b->samples[i].ee).norm(), 1e-10) << i;
     }
   }
 }
