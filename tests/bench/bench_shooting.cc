@@ -12,6 +12,7 @@
 #include "geodesic/metric.h"
 #include "geodesic/planar_arm.h"
 #include "geodesic/robot_metric.h"
+#include "geodesic/robots.h"
 #include "geodesic/shooting.h"
 
 namespace geodesic {
@@ -78,6 +79,54 @@ void GeodesicAccelerationOnly(benchmark::State& state, char which) {
 }
 BENCHMARK_CAPTURE(GeodesicAccelerationOnly, kinetic_2R, 'b');
 BENCHMARK_CAPTURE(GeodesicAccelerationOnly, combined_3R, 'c');
+
+// Real arms (issue 10): the Panda under the kinetic metric and the UR5e under the pose metric,
+// shot to t = 1 at rtol 1e-10 from a mid-range configuration.
+struct ArmCase {
+  MetricPtr metric;
+  VectorXd q0, qd0;
+};
+ArmCase RealArm(const std::string& name) {
+  ArmCase c;
+  if (name == "panda") {
+    c.metric = *MakeRobotMetric(*FindBuiltinRobot("panda"), MetricSpec::Kinetic());
+    c.q0 = (VectorXd(7) << 0.0, 0.2, 0.0, -1.5, 0.0, 1.8, 0.5).finished();
+    c.qd0 = (VectorXd(7) << 0.3, -0.2, 0.2, 0.3, 0.1, -0.2, 0.4).finished();
+  } else {
+    c.metric = *MakeRobotMetric(*FindBuiltinRobot("ur5e"), MetricSpec::Pose(0.5));
+    c.q0 = (VectorXd(6) << 0.3, -1.2, 1.5, -1.0, 1.2, 0.4).finished();
+    c.qd0 = (VectorXd(6) << 0.2, -0.1, 0.15, 0.1, -0.2, 0.3).finished();
+  }
+  return c;
+}
+void ShootRealArm(benchmark::State& state, const std::string& name) {
+  const ArmCase c = RealArm(name);
+  ShootingProblem problem{c.q0, c.qd0, 1.0, Sampling::Count(static_cast<int>(state.range(0)))};
+  ShootingResult last;
+  for (auto _ : state) {
+    StatusOr<ShootingResult> r = Shoot(*c.metric, problem);
+    if (!r.ok() || r->outcome != ShootingOutcome::kCompleted) {
+      state.SkipWithError("shot failed");
+      return;
+    }
+    last = std::move(*r);
+  }
+  state.counters["steps"] = static_cast<double>(last.steps);
+  state.counters["evals"] = static_cast<double>(last.metric_evaluations);
+}
+BENCHMARK_CAPTURE(ShootRealArm, panda_kinetic_t1, std::string("panda"))->Arg(2)->Arg(101);
+BENCHMARK_CAPTURE(ShootRealArm, ur5e_pose_t1, std::string("ur5e"))->Arg(2)->Arg(101);
+void GeodesicAccelerationRealArm(benchmark::State& state, const std::string& name) {
+  const ArmCase c = RealArm(name);
+  GeometryWorkspace ws;
+  VectorXd acc;
+  for (auto _ : state) {
+    GeodesicAcceleration(*c.metric, c.q0, c.qd0, &ws, &acc);
+    benchmark::DoNotOptimize(acc.data());
+  }
+}
+BENCHMARK_CAPTURE(GeodesicAccelerationRealArm, panda_kinetic, std::string("panda"));
+BENCHMARK_CAPTURE(GeodesicAccelerationRealArm, ur5e_pose, std::string("ur5e"));
 
 }  // namespace
 }  // namespace geodesic

@@ -20,6 +20,7 @@
 #include "geodesic/manifolds.h"
 #include "geodesic/planar_arm.h"
 #include "geodesic/robot_metric.h"
+#include "geodesic/robots.h"
 #include "geodesic/shooting.h"
 #include "geodesic/two_point.h"
 
@@ -97,6 +98,27 @@ void Run(benchmark::State& state, const Problem& p, bool polish,
   state.counters["ipopt_ms"] = 1e3 * ipopt / n;
   state.counters["polish_ms"] = 1e3 * polish_s / n;
 }
+
+// Real arms (issue 10): the Panda under the kinetic metric and the UR5e under the pose metric,
+// between configurations that a shot from mid-range reaches at s = 1 (so the answer is known).
+Problem RealArm(const std::string& name) {
+  Problem p;
+  if (name == "panda") {
+    p.metric = *MakeRobotMetric(*FindBuiltinRobot("panda"), MetricSpec::Kinetic());
+    p.q0 = (VectorXd(7) << 0.0, 0.2, 0.0, -1.5, 0.0, 1.8, 0.5).finished();
+    p.v0_true = (VectorXd(7) << 0.3, -0.2, 0.2, 0.3, 0.1, -0.2, 0.4).finished();
+  } else {
+    p.metric = *MakeRobotMetric(*FindBuiltinRobot("ur5e"), MetricSpec::Pose(0.5));
+    p.q0 = (VectorXd(6) << 0.3, -1.2, 1.5, -1.0, 1.2, 0.4).finished();
+    p.v0_true = (VectorXd(6) << 0.2, -0.1, 0.15, 0.1, -0.2, 0.3).finished();
+  }
+  p.q1 = ShotTarget(p);
+  return p;
+}
+void BM_PandaKinetic(benchmark::State& state) { Run(state, RealArm("panda"), true); }
+void BM_Ur5ePose(benchmark::State& state) { Run(state, RealArm("ur5e"), true); }
+BENCHMARK(BM_PandaKinetic)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Ur5ePose)->Arg(64)->Unit(benchmark::kMillisecond);
 
 // Default back end (Newton on the block-tridiagonal Hessian; no bound is active in these cases).
 void BM_Kinetic2R(benchmark::State& state) { Run(state, Kinetic2R(), true); }
