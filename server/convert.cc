@@ -171,10 +171,92 @@ TimeScaling TimeScalingFromProto(const v1::TimeScaling& scaling) {
       return TimeScaling::Duration(scaling.duration());
     case v1::TimeScaling::kMetricSpeed:
       return TimeScaling::MetricSpeed(scaling.metric_speed());
+    case v1::TimeScaling::kTimeOptimal: {
+      const v1::TimeOptimal& t = scaling.time_optimal();
+      TimeOptimalSpec spec;
+      spec.limits.max_velocity = VectorFromProto(t.max_velocity());
+      spec.limits.max_acceleration = VectorFromProto(t.max_acceleration());
+      spec.limits.max_jerk = VectorFromProto(t.max_jerk());
+      spec.options.start_path_speed = t.start_path_speed();
+      spec.options.end_path_speed = t.end_path_speed();
+      if (t.grid_intervals() != 0) spec.options.grid_intervals = t.grid_intervals();
+      return TimeScaling::TimeOptimal(std::move(spec));
+    }
     case v1::TimeScaling::SPEC_NOT_SET:
       break;
   }
   return TimeScaling::Duration(1.0);
+}
+
+v1::TimeLawOutcome TimeLawOutcomeToProto(const TimeLawReport& report) {
+  if (report.law != "time_optimal") return v1::TIME_LAW_OUTCOME_OK;
+  switch (report.outcome) {
+    case TimeOptimalOutcome::kOptimal:
+      return v1::TIME_LAW_OUTCOME_OK;
+    case TimeOptimalOutcome::kJerkLimited:
+      return v1::TIME_LAW_OUTCOME_JERK_LIMITED;
+    case TimeOptimalOutcome::kInfeasibleStartSpeed:
+      return v1::TIME_LAW_OUTCOME_INFEASIBLE_START_SPEED;
+    case TimeOptimalOutcome::kInfeasibleEndSpeed:
+      return v1::TIME_LAW_OUTCOME_INFEASIBLE_END_SPEED;
+    case TimeOptimalOutcome::kNotControllable:
+      return v1::TIME_LAW_OUTCOME_NOT_CONTROLLABLE;
+    case TimeOptimalOutcome::kJerkLimitNotMet:
+      return v1::TIME_LAW_OUTCOME_JERK_LIMIT_NOT_MET;
+    case TimeOptimalOutcome::kCancelled:
+    case TimeOptimalOutcome::kDeadline:
+      break;  // reported as the call's status, never in a summary
+  }
+  return v1::TIME_LAW_OUTCOME_UNSPECIFIED;
+}
+
+v1::ConstraintKind ConstraintKindToProto(ConstraintKind kind) {
+  switch (kind) {
+    case ConstraintKind::kNone:
+      return v1::CONSTRAINT_KIND_NONE;
+    case ConstraintKind::kVelocity:
+      return v1::CONSTRAINT_KIND_VELOCITY;
+    case ConstraintKind::kAcceleration:
+      return v1::CONSTRAINT_KIND_ACCELERATION;
+    case ConstraintKind::kJerk:
+      return v1::CONSTRAINT_KIND_JERK;
+  }
+  return v1::CONSTRAINT_KIND_NONE;
+}
+
+// NaN marks "not applicable" in core; the proto says 0.
+double Finite(double v) { return std::isfinite(v) ? v : 0.0; }
+
+void TimeLawToProto(const TimeLawReport& report, v1::TimeLaw* out) {
+  out->set_law(report.law);
+  out->set_outcome(TimeLawOutcomeToProto(report));
+  out->set_message(report.message);
+  out->set_duration(report.duration);
+  if (report.law != "time_optimal") return;
+  out->set_optimal_duration(Finite(report.optimal_duration));
+  out->set_jerk_slowdown(Finite(report.jerk_slowdown));
+  out->set_peak_velocity_ratio(Finite(report.peaks.velocity));
+  out->set_peak_acceleration_ratio(Finite(report.peaks.acceleration));
+  out->set_peak_jerk_ratio(Finite(report.peaks.jerk));
+  out->set_peak_velocity_joint(report.peaks.velocity_joint);
+  out->set_peak_acceleration_joint(report.peaks.acceleration_joint);
+  out->set_peak_jerk_joint(report.peaks.jerk_joint);
+  for (const ActiveSegment& a : report.active) {
+    v1::ActiveConstraint* c = out->add_active();
+    c->set_s0(a.s0);
+    c->set_s1(a.s1);
+    c->set_t0(Finite(a.t0));
+    c->set_t1(Finite(a.t1));
+    c->set_kind(ConstraintKindToProto(a.kind));
+    c->set_joint(a.joint);
+  }
+  out->set_grid_intervals(report.grid_intervals);
+  const KinematicLimits& l = report.limits;
+  out->mutable_max_velocity()->Add(l.max_velocity.data(),
+                                   l.max_velocity.data() + l.max_velocity.size());
+  out->mutable_max_acceleration()->Add(l.max_acceleration.data(),
+                                       l.max_acceleration.data() + l.max_acceleration.size());
+  out->mutable_max_jerk()->Add(l.max_jerk.data(), l.max_jerk.data() + l.max_jerk.size());
 }
 
 StatusOr<TwoPointMethod> MethodFromProto(v1::SolverMethod method) {
@@ -233,6 +315,9 @@ StatusOr<ShootInput> ShootFromProto(const v1::ShootRequest& request, const Servi
   if (!sampling.ok()) return sampling.status();
   in.problem.sampling = *sampling;
   in.problem.baseline_samples = request.include_baseline() ? 101 : 0;
+  if (request.has_time_scaling()) {
+    in.problem.time_scaling = TimeScalingFromProto(request.time_scaling());
+  }
   if (request.has_rtol()) in.settings.rtol = request.rtol();
   if (request.has_atol()) in.settings.atol = request.atol();
   if (request.has_max_steps()) in.settings.max_steps = request.max_steps();
@@ -297,6 +382,7 @@ void SampleToProto(const Sample& sample, v1::Sample* out) {
   out->set_t(sample.t);
   out->mutable_q()->Add(sample.q.data(), sample.q.data() + sample.q.size());
   out->mutable_qd()->Add(sample.qd.data(), sample.qd.data() + sample.qd.size());
+  out->mutable_qdd()->Add(sample.qdd.data(), sample.qdd.data() + sample.qdd.size());
   PointToProto(sample.ee, out->mutable_ee());
   out->set_speed_sq(sample.speed_sq);
 }
@@ -405,6 +491,7 @@ void ShootSummaryToProto(const ShootingResult& result, v1::ShootSummary* out) {
   out->set_metric_evaluations(result.metric_evaluations);
   out->set_solve_seconds(result.seconds);
   if (!result.baseline.path.empty()) BaselineToProto(result.baseline, out->mutable_baseline());
+  if (!result.time_law.law.empty()) TimeLawToProto(result.time_law, out->mutable_time_law());
 }
 
 void TwoPointSummaryToProto(const TwoPointResult& result, v1::TwoPointSummary* out) {
@@ -428,7 +515,8 @@ void TwoPointSummaryToProto(const TwoPointResult& result, v1::TwoPointSummary* o
   out->set_nodes(result.nodes.empty() ? 0 : static_cast<int>(result.nodes.size()) - 1);
   BaselineToProto(result.baseline, out->mutable_baseline());
   out->set_sample_count(static_cast<int>(result.samples.size()));
-  out->set_duration(result.duration);
+  out->set_duration(result.time_law.duration);
+  if (!result.time_law.law.empty()) TimeLawToProto(result.time_law, out->mutable_time_law());
   v1::TwoPointTimings* timings = out->mutable_timings();
   timings->set_setup_seconds(result.timings.setup_s);
   timings->set_ipopt_seconds(result.timings.ipopt_s);

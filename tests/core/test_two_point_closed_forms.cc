@@ -163,8 +163,9 @@ TEST(TwoPointSample, PolishedSamplesHaveConstantMetricSpeed) {
   ASSERT_TRUE(result->polish_succeeded);
   TimeScaling scaling;
   scaling.metric_speed = 0.5;
-  const auto samples = SampleTwoPoint(*metric, *result, q0, scaling, Sampling::Count(21));
-  ASSERT_THAT(samples, IsOk());
+  const auto timed = SampleTwoPoint(*metric, *result, q0, scaling, Sampling::Count(21));
+  ASSERT_THAT(timed, IsOk());
+  const std::vector<Sample>* samples = &timed->samples;
   ASSERT_EQ(samples->size(), 21u);
   EXPECT_NEAR(samples->back().t, result->length / 0.5, 1e-12);
   EXPECT_LT((samples->back().q - q1).lpNorm<Eigen::Infinity>(), 1e-9);
@@ -182,8 +183,9 @@ TEST(TwoPointSample, UnpolishedSamplesInterpolateTheNodes) {
   TimeScaling scaling;
   scaling.duration = 2.0;
   // 65 samples over 32 segments: every other sample is a node, reproduced exactly.
-  const auto samples = SampleTwoPoint(*metric, *result, q0, scaling, Sampling::Count(65));
-  ASSERT_THAT(samples, IsOk());
+  const auto timed = SampleTwoPoint(*metric, *result, q0, scaling, Sampling::Count(65));
+  ASSERT_THAT(timed, IsOk());
+  const std::vector<Sample>* samples = &timed->samples;
   for (int i = 0; i < 65; i += 2) {
     EXPECT_LT(((*samples)[i].q - result->nodes[static_cast<size_t>(i / 2)]).norm(), 1e-12);
   }

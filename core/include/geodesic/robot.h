@@ -35,6 +35,10 @@ struct JointInfo {
   double max_velocity = std::numeric_limits<double>::infinity();
   /// Effort limit (N·m or N); +infinity when the model gives none.
   double max_effort = std::numeric_limits<double>::infinity();
+  /// Acceleration and jerk limits (rad/s², rad/s³ or m/s², m/s³) where the maker publishes
+  /// them (the built-in arms cite their source); +infinity when unknown.
+  double max_acceleration = std::numeric_limits<double>::infinity();
+  double max_jerk = std::numeric_limits<double>::infinity();
 };
 
 /// Weights of the metric family g = arc_length·J_vᵀJ_v + rotation·J_ωᵀJ_ω + kinetic·M(q).

@@ -9,6 +9,7 @@
 // Fields in error Statuses are named as the service's ShootRequest names them ("q0[1]",
 // "t_final", "rtol", "sampling.count").
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "geodesic/metric.h"
 #include "geodesic/status.h"
 #include "geodesic/stop.h"
+#include "geodesic/time_law.h"
 #include "geodesic/trajectory.h"
 
 namespace geodesic {
@@ -28,6 +30,9 @@ struct ShootingProblem {
   Sampling sampling = Sampling::Count(101);
   /// Samples of the joint-interpolation baseline to return (ShootingResult::baseline); 0: none.
   int baseline_samples = 0;
+  /// Unset: samples in the geodesic's own time over [0, t_final]. Set: the path the geodesic
+  /// traces over [0, t_final] retimed by this law, sampled over the new span (time_law.h).
+  std::optional<TimeScaling> time_scaling = std::nullopt;
 };
 
 /// How to integrate.
@@ -71,6 +76,9 @@ struct ShootingResult {
   /// Empty path when not asked for or when it cannot be evaluated (a singular point on the
   /// chord).
   BaselineResult baseline;
+  /// With problem.time_scaling: what the time law did (law empty otherwise, or when the shot did
+  /// not complete: then the samples keep the geodesic's own time and message says so).
+  TimeLawReport time_law;
 };
 
 /// A validated initial-value problem, ready to integrate. Immutable; Run() is const and

@@ -15,6 +15,7 @@ struct Sample {
   double t = 0.0;
   VectorXd q;             ///< configuration, dim n
   VectorXd qd;            ///< velocity dq/dt, dim n
+  VectorXd qdd;           ///< acceleration d²q/dt², dim n (empty where a solver has none)
   double speed_sq = 0.0;  ///< q̇ᵀ g(q) q̇, the (squared) metric speed; constant along a geodesic
   Eigen::Vector3d ee = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   ///< end-effector position when a robot is known (AttachEndEffector), NaN otherwise

@@ -16,10 +16,12 @@
 #include <vector>
 
 #include "geodesic/baseline.h"
+#include "geodesic/geodesic_path.h"
 #include "geodesic/joint_limits.h"
 #include "geodesic/metric.h"
 #include "geodesic/status.h"
 #include "geodesic/stop.h"
+#include "geodesic/time_law.h"
 #include "geodesic/trajectory.h"
 
 namespace geodesic {
@@ -28,21 +30,6 @@ namespace geodesic {
 struct ViaPoint {
   int node = 0;  ///< 1 .. nodes-1
   VectorXd q;
-};
-
-/// Time law of the sampled answer: a total duration, or a constant metric speed √(q̇ᵀgq̇).
-/// Exactly one is > 0.
-struct TimeScaling {
-  double duration = 0.0;      ///< seconds, > 0; or
-  double metric_speed = 0.0;  ///< > 0; the duration is length / metric_speed
-
-  static TimeScaling Duration(double seconds) { return {seconds, 0.0}; }
-  static TimeScaling MetricSpeed(double speed) { return {0.0, speed}; }
-  /// Names "time_scaling", "time_scaling.duration", "time_scaling.metric_speed".
-  Status Validate() const;
-  /// The duration of a path of this length (the one place where it is resolved). Errors name
-  /// time_scaling.metric_speed when the length is not finite and > 0 or the duration overflows.
-  StatusOr<double> DurationFor(double length) const;
 };
 
 /// What to connect.
@@ -151,9 +138,9 @@ struct TwoPointResult {
   double discretization_error = std::numeric_limits<double>::quiet_NaN();
   BaselineResult baseline;  ///< joint interpolation q0 -> q1_target under the same metric
   /// The answer sampled in time (none without a sampling), with end-effector positions when the
-  /// metric has a robot; duration is the span they cover (0 when not sampled).
+  /// metric has a robot, and what the time law did (its duration: the span the samples cover).
   std::vector<Sample> samples;
-  double duration = 0.0;
+  TimeLawReport time_law;
   TwoPointTimings timings;
 };
 
@@ -190,11 +177,15 @@ StatusOr<TwoPointResult> SolveTwoPoint(const Metric& metric, const TwoPointProbl
                                        const TwoPointSettings& settings = {},
                                        const SolveControl& control = {});
 
-/// Samples a solved geodesic in time: q(t) = q(s = t/T), q̇ = q'(s)/T, with T from the time
-/// scaling. Uses the exact geodesic (shooting from v0) when polished, otherwise interpolates
-/// the nodes. Attaches end-effector positions when the metric has a robot.
-StatusOr<std::vector<Sample>> SampleTwoPoint(const Metric& metric, const TwoPointResult& result,
-                                             const VectorRef& q0, const TimeScaling& scaling,
-                                             const Sampling& sampling);
+/// The geometric path of a two-point answer: the geodesic from q0 with v0 when polished
+/// (MakeGeodesicPath), otherwise the C² spline through its nodes (MakeNodePath).
+StatusOr<GeometricPathPtr> TwoPointPath(const Metric& metric, const TwoPointResult& result,
+                                        const VectorRef& q0, const StopSignal* stop = nullptr);
+
+/// Samples a solved answer in time along TwoPointPath() under the time law (SampleTimeLaw).
+/// Attaches end-effector positions when the metric has a robot.
+StatusOr<TimedPath> SampleTwoPoint(const Metric& metric, const TwoPointResult& result,
+                                   const VectorRef& q0, const TimeScaling& scaling,
+                                   const Sampling& sampling, const StopSignal* stop = nullptr);
 
 }  // namespace geodesic

@@ -4,10 +4,12 @@
 #include "geodesic/shooting.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "common/clock.h"
 #include "common/format.h"
+#include "geodesic/geodesic_path.h"
 #include "geodesic/integrator.h"
 #include "integrate/geodesic_ode.h"
 
@@ -21,6 +23,33 @@ namespace {
 // When the step size collapses with g this close to singular, the cause is the singularity
 // (the solution blows up there), not a numerical failure.
 constexpr double kCollapseRcondFactor = 1e6;
+
+// The path of a completed shot, retimed by the problem's time law. Keeps the geodesic's own time
+// (and says so) when the shot did not complete or the law cannot be applied.
+void Retime(const Metric& metric, const ShootingProblem& p, const StopSignal* stop,
+            ShootingResult* result) {
+  const auto note = [result](const std::string& why) {
+    result->message += (result->message.empty() ? "" : "; ") + ("time law not applied: " + why);
+  };
+  if (result->outcome != ShootingOutcome::kCompleted) {
+    note("the shot did not complete");
+    return;
+  }
+  StatusOr<GeometricPathPtr> path = MakeGeodesicPath(metric, p.q0, p.qd0 * p.t_final, stop);
+  if (!path.ok()) {
+    note(path.status().ToString());
+    return;
+  }
+  const double length = std::sqrt(std::max(0.0, result->samples.front().speed_sq)) * p.t_final;
+  StatusOr<TimedPath> timed =
+      SampleTimeLaw(metric, *path, length, *p.time_scaling, p.sampling, stop);
+  if (!timed.ok()) {
+    note(timed.status().ToString());
+    return;
+  }
+  result->samples = std::move(timed->samples);
+  result->time_law = std::move(timed->report);
+}
 
 }  // namespace
 
@@ -65,7 +94,18 @@ StatusOr<ShootingSolver> ShootingSolver::Create(const Metric& metric, ShootingPr
     return InvalidArgumentError("t_final",
                                 "must be finite and > 0, got " + FormatDouble(problem.t_final));
   }
-  GEODESIC_RETURN_IF_ERROR(problem.sampling.Validate(problem.t_final, "sampling"));
+  if (problem.time_scaling) {
+    GEODESIC_RETURN_IF_ERROR(problem.time_scaling->Validate());
+    if (problem.time_scaling->time_optimal) {
+      StatusOr<KinematicLimits> limits = ResolveLimits(metric, *problem.time_scaling->time_optimal);
+      if (!limits.ok()) return limits.status();
+    }
+  }
+  // With a time law the samples span its duration (known now only for a fixed duration).
+  const double span = !problem.time_scaling                  ? problem.t_final
+                      : problem.time_scaling->duration > 0.0 ? problem.time_scaling->duration
+                                                             : 1.0;
+  GEODESIC_RETURN_IF_ERROR(problem.sampling.Validate(span, "sampling"));
   if (problem.baseline_samples != 0 &&
       (problem.baseline_samples < 2 || problem.baseline_samples > problem.sampling.max_samples)) {
     return InvalidArgumentError(
@@ -97,7 +137,12 @@ ShootingResult ShootingSolver::Run(const StopSignal* stop) const {
     s.t = t;
     s.q = y.head(n);
     s.qd = y.tail(n);
-    s.speed_sq = MetricSpeedSquared(metric, s.q, s.qd, &ws);
+    // q̈ = −Γ(q)(q̇, q̇); the evaluation leaves g(q) in ws for the metric speed. (Samples are
+    // accepted states, where g is definite.)
+    if (!GeodesicAcceleration(metric, s.q, s.qd, &ws, &s.qdd)) {
+      s.qdd = VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
+    }
+    s.speed_sq = s.qd.dot(ws.eval.g * s.qd);
     result.samples.push_back(std::move(s));
   };
   const VectorXd y0 = ode.InitialState(p.q0, p.qd0);
@@ -168,6 +213,7 @@ ShootingResult ShootingSolver::Run(const StopSignal* stop) const {
       break;
   }
   AttachEndEffector(metric, &result.samples);
+  if (p.time_scaling) Retime(metric, p, stop, &result);
   // The paper's comparison (Fig. 3b): joint interpolation to where the geodesic went.
   if (p.baseline_samples > 0 && result.samples.size() >= 2) {
     StatusOr<BaselineResult> baseline =

@@ -75,35 +75,6 @@ Status TwoPointSettings::Validate() const {
   return OkStatus();
 }
 
-Status TimeScaling::Validate() const {
-  const bool has_duration = duration != 0.0, has_speed = metric_speed != 0.0;
-  if (has_duration == has_speed) {
-    return InvalidArgumentError("time_scaling", "set exactly one of duration or metric_speed");
-  }
-  if (has_duration && !(std::isfinite(duration) && duration > 0.0)) {
-    return InvalidArgumentError("time_scaling.duration", "must be finite and > 0");
-  }
-  if (has_speed && !(std::isfinite(metric_speed) && metric_speed > 0.0)) {
-    return InvalidArgumentError("time_scaling.metric_speed", "must be finite and > 0");
-  }
-  return OkStatus();
-}
-
-StatusOr<double> TimeScaling::DurationFor(double length) const {
-  if (duration > 0.0) return duration;
-  if (!(std::isfinite(length) && length > 0.0)) {
-    return FailedPreconditionError("time_scaling.metric_speed",
-                                   "the path has zero or unknown length; give a duration instead");
-  }
-  const double t = length / metric_speed;
-  if (!(std::isfinite(t) && t > 0.0)) {
-    return InvalidArgumentError(
-        "time_scaling.metric_speed",
-        "gives a duration of " + FormatDouble(t) + " s for length " + FormatDouble(length));
-  }
-  return t;
-}
-
 StatusOr<TwoPointSolver> TwoPointSolver::Create(const Metric& metric, TwoPointProblem problem,
                                                 TwoPointSettings settings) {
   const int n = metric.dim();
@@ -127,9 +98,14 @@ StatusOr<TwoPointSolver> TwoPointSolver::Create(const Metric& metric, TwoPointPr
   GEODESIC_RETURN_IF_ERROR(ValidateVias(p, n));
   GEODESIC_RETURN_IF_ERROR(ValidateInitialGuess(p, n));
   GEODESIC_RETURN_IF_ERROR(p.time_scaling.Validate());
+  if (p.time_scaling.time_optimal) {
+    StatusOr<KinematicLimits> limits = ResolveLimits(metric, *p.time_scaling.time_optimal);
+    if (!limits.ok()) return limits.status();
+  }
   if (p.sampling) {
-    // With a metric speed the duration is known only after the solve: the sampling's shape and
-    // count cap are checked against a unit span now, the step cap again before sampling.
+    // With a metric speed or a time-optimal law the duration is known only after the solve:
+    // the sampling's shape and count cap are checked against a unit span now, the step cap
+    // again before sampling.
     const double span = p.time_scaling.duration > 0.0 ? p.time_scaling.duration : 1.0;
     GEODESIC_RETURN_IF_ERROR(p.sampling->Validate(span, "sampling"));
   }

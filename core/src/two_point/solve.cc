@@ -382,20 +382,27 @@ bool IsStop(TwoPointOutcome outcome) {
 // Samples the converged (or not) answer as the problem asks. A converged answer that cannot be
 // sampled as asked is the caller's error; an unconverged one keeps its outcome (that is the
 // news) and says why it has no samples.
-Status SampleAnswer(const Metric& metric, const TwoPointProblem& p, TwoPointResult* r) {
+Status SampleAnswer(const Metric& metric, const TwoPointProblem& p, const StopSignal* stop,
+                    TwoPointResult* r) {
   if (!p.sampling || r->nodes.empty()) return OkStatus();
   const auto t0 = Clock::now();
-  StatusOr<std::vector<Sample>> samples =
-      SampleTwoPoint(metric, *r, p.q0, p.time_scaling, *p.sampling);
+  StatusOr<TimedPath> timed = SampleTwoPoint(metric, *r, p.q0, p.time_scaling, *p.sampling, stop);
   r->timings.sampling_s = Seconds(t0, Clock::now());
-  if (!samples.ok()) {
-    if (r->outcome == TwoPointOutcome::kConverged) return samples.status();
-    r->message += (r->message.empty() ? "" : "; ") + std::string("not sampled: ") +
-                  samples.status().ToString();
+  if (!timed.ok()) {
+    if (timed.status().code() == StatusCode::kCancelled ||
+        timed.status().code() == StatusCode::kDeadlineExceeded) {
+      r->outcome = timed.status().code() == StatusCode::kCancelled ? TwoPointOutcome::kCancelled
+                                                                   : TwoPointOutcome::kDeadline;
+      r->message = "stopped while sampling";
+      return OkStatus();
+    }
+    if (r->outcome == TwoPointOutcome::kConverged) return timed.status();
+    r->message +=
+        (r->message.empty() ? "" : "; ") + std::string("not sampled: ") + timed.status().ToString();
     return OkStatus();
   }
-  r->samples = std::move(samples).value();
-  r->duration = r->samples.empty() ? 0.0 : r->samples.back().t;
+  r->samples = std::move(timed->samples);
+  r->time_law = std::move(timed->report);
   return OkStatus();
 }
 
@@ -447,7 +454,7 @@ StatusOr<TwoPointResult> TwoPointSolver::Solve(const SolveControl& control) cons
       JointInterpolationBaseline(metric, p.q0, result.q1_target, kBaselineSamples);
   if (baseline.ok()) result.baseline = std::move(baseline).value();
   result.timings.solve_s = Seconds(t_start, Clock::now());
-  GEODESIC_RETURN_IF_ERROR(SampleAnswer(metric, p, &result));
+  GEODESIC_RETURN_IF_ERROR(SampleAnswer(metric, p, control.stop, &result));
   return result;
 }
 
