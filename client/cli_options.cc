@@ -50,6 +50,11 @@ void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, bool with_f
                     "and outcome) and a per-server tally instead of the trajectory")
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
+    app->add_option("--repeat-interval", options->repeat_interval_s,
+                    "With --repeat: pause this long between requests, seconds (spreads a smoke "
+                    "test over time, e.g. across a rolling restart)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
   }
 }
 

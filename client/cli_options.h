@@ -24,6 +24,7 @@ struct ConnectionOptions {
   double deadline_s = 30.0;
   OutputFormat format = OutputFormat::kTable;
   int repeat = 1;
+  double repeat_interval_s = 0.0;  ///< pause between repeated requests
 
   std::chrono::system_clock::time_point Deadline() const;
 };

@@ -1,5 +1,7 @@
 // --repeat and the flags shared by the streaming commands.
+#include <chrono>
 #include <iostream>
+#include <thread>
 
 #include "commands.h"
 #include "proto_output.h"
@@ -30,10 +32,13 @@ int RunRepeated(const ConnectionOptions& options,
   PeerTally tally;
   int exit_code = kExitOk;
   for (int i = 1; i <= options.repeat; ++i) {
+    if (i > 1 && options.repeat_interval_s > 0.0) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(options.repeat_interval_s));
+    }
     const RequestResult r = once(true);
     tally.Record(r.peer, r.exit_code == kExitOk);
     std::cout << "[" << i << "/" << options.repeat << "] peer " << (r.peer.empty() ? "-" : r.peer)
-              << " exit " << r.exit_code << ": " << r.brief << '\n';
+              << " exit " << r.exit_code << ": " << r.brief << std::endl;
     if (r.exit_code != kExitOk) exit_code = r.exit_code;
   }
   tally.Print(std::cout);

@@ -6,6 +6,10 @@
    per-server counts equal the CLI's per-peer tally.
 2. The same run again; after the first requests, one server is stopped with SIGTERM. Every
    request still succeeds, and the requests after the stop are served by the other two.
+   The CLI is paused (SIGSTOP) from the moment the stop is sent until the stopped server has
+   exited, so that "after the stop" means the same thing however the machine schedules the two
+   processes (the victim's signal thread can run tens of ms late on a loaded CI machine, and a
+   request sent in that window would reach it legitimately).
 
 usage: scale_out_test.py --server PATH --cli PATH
 """
@@ -25,10 +29,11 @@ import time
 
 REQUESTS = 30
 STOP_AFTER = 8  # requests completed before one server is stopped in phase 2
-# Unpolished (the polish dominates the time of a polished solve), so that 30 requests take
-# seconds, not minutes, while each one still takes long enough for the stop to land mid-run.
+# A solve takes milliseconds: the CLI paces its requests, so that the test sees the first
+# STOP_AFTER lines long before the run could end (22 × 0.1 s of slack), however the machine is
+# loaded.
 SOLVE = ["solve", "--example", "a", "--nodes", "32", "--no-polish", "--samples", "11",
-         "--progress", "off", "--deadline", "60"]
+         "--progress", "off", "--deadline", "60", "--repeat-interval", "0.1"]
 
 
 def fail(msg):
@@ -109,7 +114,7 @@ def port_of(peer):
 
 def run_cli(cli, target, on_line=None, timeout=120):
     """Runs the CLI on a pseudo-terminal (so that it writes line by line) and calls
-    on_line(rows_so_far) after each completed line. Returns (exit code, all output)."""
+    on_line(proc, rows_so_far) after each completed line. Returns (exit code, all output)."""
     master, slave = pty.openpty()
     proc = subprocess.Popen([cli, *SOLVE, "--server", target, "--repeat", str(REQUESTS)],
                             stdin=subprocess.DEVNULL, stdout=slave, stderr=slave)
@@ -133,7 +138,7 @@ def run_cli(cli, target, on_line=None, timeout=120):
                 had = buf.count(b"\n")
                 buf += chunk
                 if on_line and buf.count(b"\n") > had:
-                    on_line(parse_lines(buf.decode(errors="replace")))
+                    on_line(proc, parse_lines(buf.decode(errors="replace")))
             elif proc.poll() is not None:
                 break
         return proc.wait(timeout=30), buf.decode(errors="replace").replace("\r\n", "\n")
@@ -191,9 +196,17 @@ def main():
         victim = servers[2]
         stopped_at = []
 
-        def on_line(rows_so_far):
+        def on_line(cli_proc, rows_so_far):
             if not stopped_at and len(rows_so_far) >= STOP_AFTER:
-                victim.stop()
+                cli_proc.send_signal(signal.SIGSTOP)
+                try:
+                    victim.stop()
+                    try:
+                        victim.proc.wait(timeout=20)
+                    except subprocess.TimeoutExpired:
+                        fail(f"server {victim.index} did not exit within 20 s of SIGTERM")
+                finally:
+                    cli_proc.send_signal(signal.SIGCONT)
                 stopped_at.append(len(rows_so_far))
 
         code, output = run_cli(args.cli, target, on_line)
@@ -213,10 +226,6 @@ def main():
                         "clients watch health (service config \"healthCheckConfig\").")
             fail(f"phase 2: CLI exit {code} after server {victim.index} stopped:\n{output}{hint}")
         check_all_ok(rows, output, "phase 2")
-        try:
-            victim.proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            fail(f"server {victim.index} did not exit within 20 s of SIGTERM")
         if victim.proc.returncode != 0:
             fail(f"server {victim.index} exited {victim.proc.returncode} after SIGTERM, not 0")
         after = rows[stopped_at[0]:]
