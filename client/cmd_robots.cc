@@ -19,6 +19,19 @@ std::string Join(const google::protobuf::RepeatedField<double>& v, const char* s
   return out;
 }
 
+const char* JointTypeLabel(v1::JointType type) {
+  switch (type) {
+    case v1::JOINT_TYPE_REVOLUTE:
+      return "revolute";
+    case v1::JOINT_TYPE_CONTINUOUS:
+      return "continuous";
+    case v1::JOINT_TYPE_PRISMATIC:
+      return "prismatic";
+    default:
+      return "unknown";
+  }
+}
+
 RequestResult RobotsOnce(const ConnectionOptions& connection, v1::GeodesicService::Stub& stub,
                          bool quiet) {
   grpc::ClientContext context;
@@ -40,31 +53,47 @@ RequestResult RobotsOnce(const ConnectionOptions& connection, v1::GeodesicServic
       std::cout << ToJsonLine(r) << '\n';
       break;
     case OutputFormat::kCsv:
-      // Lists inside a field are ';'-separated so that the row stays one CSV record.
-      std::cout << "name,dof,link_lengths,tip_masses,lower,upper,description\n";
+      // One row per joint; lists of a robot's planar parameters are ';'-separated.
+      std::cout << "robot,dof,joint,name,type,lower,upper,max_velocity,max_acceleration,"
+                   "end_effector,link_lengths,tip_masses,description\n";
       for (const v1::RobotInfo& robot : r.robots()) {
-        std::cout << robot.name() << ',' << robot.dof() << ','
-                  << Join(robot.planar().link_lengths(), ";") << ','
-                  << Join(robot.planar().tip_masses(), ";") << ','
-                  << Join(robot.planar().limits().lower(), ";") << ','
-                  << Join(robot.planar().limits().upper(), ";") << ",\"" << robot.description()
-                  << "\"\n";
+        const v1::ChainInfo& chain = robot.chain();
+        for (int j = 0; j < chain.joints_size(); ++j) {
+          const v1::Joint& joint = chain.joints(j);
+          std::cout << robot.name() << ',' << robot.dof() << ',' << j << ',' << joint.name() << ','
+                    << JointTypeLabel(joint.type()) << ',' << FormatNumber(joint.lower(), 17) << ','
+                    << FormatNumber(joint.upper(), 17) << ','
+                    << FormatNumber(joint.max_velocity(), 17) << ','
+                    << FormatNumber(joint.max_acceleration(), 17) << ','
+                    << chain.end_effector_link() << ',' << Join(robot.planar().link_lengths(), ";")
+                    << ',' << Join(robot.planar().tip_masses(), ";") << ",\"" << robot.description()
+                    << "\"\n";
+        }
       }
       break;
     case OutputFormat::kTable:
       for (const v1::RobotInfo& robot : r.robots()) {
         SummaryLines lines = {{"name", robot.name()},
                               {"dof", std::to_string(robot.dof())},
-                              {"description", robot.description()},
-                              {"link lengths", Join(robot.planar().link_lengths(), ", ") + " m"},
-                              {"tip masses", Join(robot.planar().tip_masses(), ", ") + " kg"}};
-        if (robot.planar().limits().lower_size() > 0) {
-          lines.push_back({"limits", "[" + Join(robot.planar().limits().lower(), ", ") + "] .. [" +
-                                         Join(robot.planar().limits().upper(), ", ") + "] rad"});
-        } else {
-          lines.push_back({"limits", "none (periodic joints)"});
+                              {"description", robot.description()}};
+        if (robot.has_planar()) {
+          lines.push_back({"link lengths", Join(robot.planar().link_lengths(), ", ") + " m"});
+          lines.push_back({"tip masses", Join(robot.planar().tip_masses(), ", ") + " kg"});
+        }
+        if (!robot.chain().end_effector_link().empty()) {
+          lines.push_back(
+              {"chain", robot.chain().base_link() + " .. " + robot.chain().end_effector_link()});
         }
         WriteSummary(lines, std::cout);
+        std::cout << "  joints (position limits, speed and acceleration limits):\n";
+        for (const v1::Joint& joint : robot.chain().joints()) {
+          const char* unit = joint.type() == v1::JOINT_TYPE_PRISMATIC ? "m" : "rad";
+          std::cout << "    " << joint.name() << " (" << JointTypeLabel(joint.type()) << "): ["
+                    << FormatNumber(joint.lower(), 6) << ", " << FormatNumber(joint.upper(), 6)
+                    << "] " << unit << ", " << FormatNumber(joint.max_velocity(), 6) << " " << unit
+                    << "/s, " << FormatNumber(joint.max_acceleration(), 6) << " " << unit
+                    << "/s^2\n";
+        }
         std::cout << '\n';
       }
       break;

@@ -10,9 +10,14 @@
 # debian:bookworm-slim from a registry, or a local base such as localhost/bookworm-base made by
 # `debootstrap --variant=minbase bookworm` where no registry is reachable.
 ARG BASE_IMAGE=debian:bookworm-slim
+# Where the binaries come from: "compile" (the build stage below, the release image) or
+# "prebuilt" (binaries built on a Debian 12 host, staged by `build-image.sh --prebuilt DIR` into
+# .image-prebuilt/: CI tests the runtime image with the binaries it has just tested, instead of
+# compiling everything a second time).
+ARG BINARIES=compile
 
 # ---------------------------------------------------------------------------------------------
-FROM ${BASE_IMAGE} AS build
+FROM ${BASE_IMAGE} AS compile
 ARG DEBIAN_FRONTEND=noninteractive
 # Only what compiling the server and the CLI needs (no tests, no benchmarks).
 RUN apt-get -o Acquire::Languages=none update \
@@ -42,9 +47,16 @@ RUN --mount=type=cache,target=/root/.cache/ccache \
  && echo "runtime packages:" $(cat /out/runtime-packages.txt)
 
 # ---------------------------------------------------------------------------------------------
+# The same /out layout from the host: bin/geodesic_server, bin/geodesic, runtime-packages.txt.
+FROM ${BASE_IMAGE} AS prebuilt
+COPY .image-prebuilt/ /out/
+
+FROM ${BINARIES} AS binaries
+
+# ---------------------------------------------------------------------------------------------
 FROM ${BASE_IMAGE} AS runtime
 ARG DEBIAN_FRONTEND=noninteractive
-COPY --from=build /out/runtime-packages.txt /tmp/runtime-packages.txt
+COPY --from=binaries /out/runtime-packages.txt /tmp/runtime-packages.txt
 # Exactly the packages owning the binaries' shared libraries; no docs or man pages (copyright
 # files stay).
 RUN printf '%s\n' 'path-exclude=/usr/share/doc/*' 'path-include=/usr/share/doc/*/copyright' \
@@ -59,7 +71,7 @@ RUN printf '%s\n' 'path-exclude=/usr/share/doc/*' 'path-include=/usr/share/doc/*
  && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
       --shell /usr/sbin/nologin geodesic
 
-COPY --from=build /out/bin/ /usr/local/bin/
+COPY --from=binaries /out/bin/ /usr/local/bin/
 # The built-in real arms' URDFs (compiled into the server too) with their provenance and
 # licence notes, for clients that want to send or inspect them.
 COPY core/robots/ /usr/share/geodesic/robots/

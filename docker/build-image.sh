@@ -8,7 +8,11 @@
 # reused while it exists, so only the first run on a machine pays for debootstrap.
 #
 # Usage: docker/build-image.sh [--tag TAG] [--engine docker|podman|buildah] [--base-only]
-#                              [--rebuild-base] [--no-cache]
+#                              [--rebuild-base] [--no-cache] [--prebuilt SERVER CLI]
+#
+# --prebuilt SERVER CLI: package these binaries (built on a Debian 12 host) instead of compiling
+# in the build stage: the runtime stage is the same, the compile is skipped. The test suite uses
+# it to test the image with the binaries it has just tested; releases compile.
 # Environment:
 #   GEODESIC_IMAGE         image tag to build (default localhost/geodesic:latest)
 #   GEODESIC_IMAGE_CACHE   where the base tarball is cached (default /var/cache/geodesic-image)
@@ -39,6 +43,7 @@ jobs=${GEODESIC_BUILD_JOBS:-2}
 base_only=0
 rebuild_base=0
 no_cache=()
+prebuilt=()
 
 while (($#)); do
   case $1 in
@@ -47,6 +52,10 @@ while (($#)); do
     --base-only) base_only=1; shift ;;
     --rebuild-base) rebuild_base=1; shift ;;
     --no-cache) no_cache=(--no-cache); shift ;;
+    --prebuilt)
+      prebuilt=("${2:?--prebuilt needs SERVER and CLI}" "${3:?--prebuilt needs SERVER and CLI}")
+      shift 3
+      ;;
     -h | --help) sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
@@ -191,10 +200,29 @@ ensure_base() {
   fi
 }
 
+# Stages prebuilt binaries where the Dockerfile's "prebuilt" stage expects them.
+stage_prebuilt() {
+  local stage=$repo_root/.image-prebuilt
+  rm -rf "$stage"
+  mkdir -p "$stage/bin"
+  trap 'rm -rf "$repo_root/.image-prebuilt"' EXIT
+  [[ -x ${prebuilt[0]} && -x ${prebuilt[1]} ]] ||
+    die "--prebuilt: ${prebuilt[*]} are not both executables"
+  install -s -m 0755 "${prebuilt[0]}" "$stage/bin/geodesic_server"
+  install -s -m 0755 "${prebuilt[1]}" "$stage/bin/geodesic"
+  "$repo_root/docker/runtime-packages.sh" "$stage"/bin/* >"$stage/runtime-packages.txt" ||
+    die "cannot list the runtime packages of the prebuilt binaries"
+  log "prebuilt binaries staged; runtime packages: $(tr '\n' ' ' <"$stage/runtime-packages.txt")"
+}
+
 pick_engine
 log "engine: $engine; image: $tag"
 common_args=(-f "$repo_root/docker/Dockerfile" -t "$tag" --build-arg "BUILD_JOBS=$jobs"
   "${no_cache[@]}")
+if ((${#prebuilt[@]})); then
+  stage_prebuilt
+  common_args+=(--build-arg BINARIES=prebuilt)
+fi
 case $engine in
   docker)
     ((base_only)) && { log "--base-only: docker uses debian:bookworm, nothing to do"; exit 0; }

@@ -30,9 +30,10 @@ add_test(NAME docker.scale_out
                  --server $<TARGET_FILE:geodesic_server> --cli $<TARGET_FILE:geodesic_cli>)
 set_tests_properties(docker.scale_out PROPERTIES LABELS "docker;scale" TIMEOUT 300)
 
-# The image test builds from the source tree, not from this build: it needs the host CLI only to
-# reach the published port from outside the container.
+# The image test packages this build's binaries into the runtime image (the release Dockerfile
+# compiles them in its build stage instead; the runtime stage is the same), and uses the host CLI
+# to reach the published port from outside the container.
 add_test(NAME docker.image
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/image_test.sh ${PROJECT_SOURCE_DIR}
-                 $<TARGET_FILE:geodesic_cli>)
+                 $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
 set_tests_properties(docker.image PROPERTIES LABELS "docker;image" TIMEOUT 3000 RUN_SERIAL TRUE)

@@ -13,11 +13,16 @@
 #      server exits 0 within the grace period.
 # Where no container tooling works, it fails loudly: it never passes or skips silently.
 #
-# usage: image_test.sh REPO_ROOT HOST_CLI
+# With HOST_SERVER the image packages the host's binaries (build-image.sh --prebuilt): the
+# runtime image is tested with the binaries the rest of the suite has tested, without compiling
+# the project a second time inside the build stage.
+#
+# usage: image_test.sh REPO_ROOT HOST_CLI [HOST_SERVER]
 set -euo pipefail
 
-repo=${1:?usage: image_test.sh REPO_ROOT HOST_CLI}
-host_cli=${2:?usage: image_test.sh REPO_ROOT HOST_CLI}
+repo=${1:?usage: image_test.sh REPO_ROOT HOST_CLI [HOST_SERVER]}
+host_cli=${2:?usage: image_test.sh REPO_ROOT HOST_CLI [HOST_SERVER]}
+host_server=${3:-}
 tag=${GEODESIC_TEST_IMAGE:-localhost/geodesic:test}
 name=geodesic-image-test-$$
 grace=30       # podman/docker stop timeout, s (then SIGKILL: exit 137)
@@ -79,9 +84,11 @@ cleanup() {
 trap cleanup EXIT
 
 # -- 1. Build --------------------------------------------------------------------------------
-step "building $tag with docker/build-image.sh ($engine)"
+prebuilt=()
+[[ -n $host_server ]] && prebuilt=(--prebuilt "$host_server" "$host_cli")
+step "building $tag with docker/build-image.sh ($engine${host_server:+, prebuilt host binaries})"
 t0=$SECONDS
-GEODESIC_ENGINE=$engine GEODESIC_IMAGE=$tag bash "$repo/docker/build-image.sh" ||
+GEODESIC_ENGINE=$engine GEODESIC_IMAGE=$tag bash "$repo/docker/build-image.sh" "${prebuilt[@]}" ||
   fail "docker/build-image.sh failed"
 build_s=$((SECONDS - t0))
 size=$(ctr image inspect --format '{{.Size}}' "$tag")
@@ -122,6 +129,13 @@ ctr exec "$name" geodesic shoot --example a --format json --deadline 60 >"$work/
   fail "geodesic shoot --example a failed inside the container"
 "$py" "$(dirname "$0")/check_paper_2r.py" "$work/solve.json" "$work/shoot.json" ||
   fail "the container's answer to the paper's 2R example is wrong"
+# The real arms are built in, and their URDFs ship in the image.
+# (The list is read whole before grep: under pipefail `grep -q` would fail the CLI's write.)
+robots=$(ctr exec "$name" geodesic robots --format csv --deadline 30) ||
+  fail "geodesic robots failed in the container"
+grep -q '^panda,' <<<"$robots" || fail "the container's server does not list the built-in panda"
+ctr exec "$name" test -s /usr/share/geodesic/robots/panda.urdf ||
+  fail "the image lacks /usr/share/geodesic/robots/panda.urdf"
 
 # -- 5. From the host, through the published port --------------------------------------------
 hostport=$(ctr port "$name" 50051/tcp | head -n1)
