@@ -6,8 +6,11 @@
 #include <signal.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -62,6 +65,40 @@ int Run(int argc, char** argv) {
   app.add_option("--max-solve-seconds", limits.max_solve_seconds,
                  "Server-side time limit of one solve, seconds (client deadlines may be shorter)")
       ->envname("GEODESIC_MAX_SOLVE_SECONDS");
+  app.add_option("--max-solves-per-peer", limits.max_solves_per_peer,
+                 "Solve streams one client address (without port) may have open, computing or "
+                 "writing; 0: half of --max-concurrent-solves, rounded up; beyond: "
+                 "RESOURCE_EXHAUSTED")
+      ->envname("GEODESIC_MAX_SOLVES_PER_PEER")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-pending-output-bytes", limits.max_pending_output_bytes,
+                 "Bytes of computed answers waiting on their readers, server-wide (each solve "
+                 "reserves its answer's upper size before it starts); beyond: RESOURCE_EXHAUSTED")
+      ->envname("GEODESIC_MAX_PENDING_OUTPUT_BYTES");
+  app.add_option("--max-stream-output-bytes", limits.max_stream_output_bytes,
+                 "Largest answer of one stream, estimated encoded bytes; beyond: "
+                 "INVALID_ARGUMENT (sampling)")
+      ->envname("GEODESIC_MAX_STREAM_OUTPUT_BYTES");
+  app.add_option("--write-timeout-seconds", limits.write_timeout_seconds,
+                 "A streamed message the client does not take within this ends the stream with "
+                 "DEADLINE_EXCEEDED (write deadline), seconds")
+      ->envname("GEODESIC_WRITE_TIMEOUT_SECONDS");
+  app.add_option("--max-memory-bytes", options.max_memory_bytes,
+                 "Memory gRPC may use for connections and messages in transit (ResourceQuota); "
+                 "past it idle connections are dropped, then the streams holding the buffers "
+                 "are cancelled with RESOURCE_EXHAUSTED")
+      ->envname("GEODESIC_MAX_MEMORY_BYTES");
+  app.add_option("--keepalive-time-ms", options.keepalive_time_ms,
+                 "Ping a connection after this much silence, ms; with --keepalive-timeout-ms, "
+                 "a dead peer is dropped within their sum")
+      ->envname("GEODESIC_KEEPALIVE_TIME_MS");
+  app.add_option("--keepalive-timeout-ms", options.keepalive_timeout_ms,
+                 "Drop a connection whose keepalive ping is not answered within this, ms")
+      ->envname("GEODESIC_KEEPALIVE_TIMEOUT_MS");
+  app.add_option("--keepalive-min-client-interval-ms", options.keepalive_min_client_interval_ms,
+                 "Clients may send keepalive pings at most this often, ms; more often: GOAWAY "
+                 "(too_many_pings) after two strikes")
+      ->envname("GEODESIC_KEEPALIVE_MIN_CLIENT_INTERVAL_MS");
   app.add_option("--max-request-bytes", options.max_request_bytes,
                  "Largest accepted request message, bytes")
       ->envname("GEODESIC_MAX_REQUEST_BYTES");
@@ -73,7 +110,8 @@ int Run(int argc, char** argv) {
                  "Time granted to in-flight calls on an aged connection, ms (0: unlimited)")
       ->envname("GEODESIC_MAX_CONNECTION_AGE_GRACE_MS");
   app.add_option("--shutdown-grace-seconds", grace_seconds,
-                 "On SIGTERM/SIGINT, time in-flight calls get before they are cancelled, seconds")
+                 "On SIGTERM/SIGINT, time in-flight calls get before they are cancelled and their "
+                 "solves stopped, seconds; the process exits within this + 1 s")
       ->envname("GEODESIC_SHUTDOWN_GRACE_SECONDS")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
@@ -117,7 +155,33 @@ int Run(int argc, char** argv) {
            {{"signal", std::string(signal_number == SIGTERM ? "SIGTERM" : "SIGINT")},
             {"in_flight", std::int64_t{(*server)->service().solves_in_flight()}},
             {"grace_s", grace_seconds}});
-  (*server)->Shutdown(std::chrono::milliseconds(static_cast<long>(grace_seconds * 1e3)));
+  // The drain runs on its own thread so that the process exits within grace + 1 s whatever a
+  // handler is doing: a solve stops within one step or iteration of its stop token, and what
+  // has not ended 0.9 s after the grace is abandoned.
+  const auto grace = std::chrono::milliseconds(static_cast<long>(grace_seconds * 1e3));
+  std::mutex drain_mutex;
+  std::condition_variable drain_cv;
+  bool drained = false;
+  std::thread drain([&] {
+    (*server)->Shutdown(grace);
+    std::lock_guard<std::mutex> lock(drain_mutex);
+    drained = true;
+    drain_cv.notify_all();
+  });
+  {
+    std::unique_lock<std::mutex> lock(drain_mutex);
+    if (!drain_cv.wait_until(lock, drain_start + grace + std::chrono::milliseconds(900),
+                             [&] { return drained; })) {
+      LogEvent(
+          spdlog::level::warn, "shutdown_forced",
+          {{"in_flight", std::int64_t{(*server)->service().streams_open()}},
+           {"drain_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - drain_start)
+                           .count()}});
+      spdlog::default_logger()->flush();
+      std::_Exit(0);
+    }
+  }
+  drain.join();
   LogEvent(spdlog::level::info, "shutdown_complete",
            {{"drain_s",
              std::chrono::duration<double>(std::chrono::steady_clock::now() - drain_start).count()},

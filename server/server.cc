@@ -1,6 +1,8 @@
 #include "server.h"
 
+#include <condition_variable>
 #include <mutex>
+#include <thread>
 
 #include <fmt/format.h>
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
@@ -38,6 +40,18 @@ Status ServiceLimits::Validate() const {
     return InvalidArgumentError("max_concurrent_solves", "must be >= 1");
   }
   if (!(max_solve_seconds > 0)) return InvalidArgumentError("max_solve_seconds", "must be > 0");
+  if (max_solves_per_peer < 0) return InvalidArgumentError("max_solves_per_peer", "must be >= 0");
+  if (max_stream_output_bytes < 64 * 1024) {
+    return InvalidArgumentError("max_stream_output_bytes", "must be >= 65536");
+  }
+  if (max_pending_output_bytes < max_stream_output_bytes) {
+    return InvalidArgumentError(
+        "max_pending_output_bytes",
+        fmt::format("must be >= max_stream_output_bytes ({})", max_stream_output_bytes));
+  }
+  if (!(write_timeout_seconds >= 0.01 && write_timeout_seconds <= 86400)) {
+    return InvalidArgumentError("write_timeout_seconds", "must be in [0.01, 86400]");
+  }
   return OkStatus();
 }
 
@@ -49,6 +63,18 @@ Status ServerOptions::Validate() const {
     return InvalidArgumentError("max_connection_age_ms", "must be >= 0");
   if (max_connection_age_grace_ms < 0) {
     return InvalidArgumentError("max_connection_age_grace_ms", "must be >= 0");
+  }
+  if (max_memory_bytes < (16L << 20)) {
+    return InvalidArgumentError("max_memory_bytes", "must be >= 16 MiB (16777216)");
+  }
+  if (keepalive_time_ms < 1000 || keepalive_time_ms > INT32_MAX) {
+    return InvalidArgumentError("keepalive_time_ms", "must be in [1000, 2147483647]");
+  }
+  if (keepalive_timeout_ms < 100 || keepalive_timeout_ms > INT32_MAX) {
+    return InvalidArgumentError("keepalive_timeout_ms", "must be in [100, 2147483647]");
+  }
+  if (keepalive_min_client_interval_ms < 0 || keepalive_min_client_interval_ms > INT32_MAX) {
+    return InvalidArgumentError("keepalive_min_client_interval_ms", "must be in [0, 2147483647]");
   }
   return limits.Validate();
 }
@@ -74,7 +100,21 @@ StatusOr<std::unique_ptr<GeodesicServer>> GeodesicServer::Start(const ServerOpti
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   grpc::ResourceQuota quota("geodesic_server");
   quota.SetMaxThreads(options.threads);
+  quota.Resize(static_cast<size_t>(options.max_memory_bytes));
   builder.SetResourceQuota(quota);
+  // Keepalive: ping every connection after keepalive_time of silence, calls or not, without
+  // limit on pings while data waits (a dead peer's stream has data waiting and sends none), and
+  // drop it when a ping goes unanswered. Enforcement: clients may not ping more often than the
+  // minimum interval.
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS,
+                             static_cast<int>(options.keepalive_time_ms));
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS,
+                             static_cast<int>(options.keepalive_timeout_ms));
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
+                             static_cast<int>(options.keepalive_min_client_interval_ms));
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 2);
   builder.SetMaxReceiveMessageSize(
       static_cast<int>(std::min<long>(options.max_request_bytes, INT32_MAX)));
   if (options.max_connection_age_ms > 0) {
@@ -109,8 +149,25 @@ void GeodesicServer::Shutdown(std::chrono::milliseconds grace) {
   if (shut_down_ || server_ == nullptr) return;
   shut_down_ = true;
   server_->GetHealthCheckService()->SetServingStatus(false);
+  // At the grace gRPC cancels every call, but a solve sees that only at its next poll of
+  // IsCancelled, and Shutdown waits for every handler: stop the solves through their tokens at
+  // the same moment (and refuse new ones).
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  std::mutex mutex;
+  std::condition_variable done_cv;
+  bool done = false;
+  std::thread stopper([&] {
+    std::unique_lock<std::mutex> lock(mutex);
+    if (!done_cv.wait_until(lock, deadline, [&] { return done; })) service_.StopAllSolves();
+  });
   server_->Shutdown(std::chrono::system_clock::now() + grace);
   server_->Wait();
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    done = true;
+  }
+  done_cv.notify_all();
+  stopper.join();
 }
 
 }  // namespace geodesic::server

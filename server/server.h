@@ -25,6 +25,17 @@ struct ServerOptions {
   long max_request_bytes = 4L << 20;     ///< larger requests fail with RESOURCE_EXHAUSTED
   long max_connection_age_ms = 0;        ///< 0: unlimited; else GOAWAY after this age
   long max_connection_age_grace_ms = 0;  ///< time granted to in-flight calls after GOAWAY
+  /// Memory gRPC may use for connections and messages in transit (grpc::ResourceQuota::Resize);
+  /// past it gRPC drops idle connections first, then cancels the streams holding the buffers
+  /// (RESOURCE_EXHAUSTED "Buffers full").
+  long max_memory_bytes = 256L << 20;
+  /// The server pings each connection after this much silence and drops it when the ping is
+  /// not answered within keepalive_timeout_ms: dead peers are gone within the sum.
+  long keepalive_time_ms = 30'000;
+  long keepalive_timeout_ms = 10'000;
+  /// Clients may ping at most this often (keepalive enforcement); more often: GOAWAY after
+  /// two strikes (ENHANCE_YOUR_CALM, "too_many_pings").
+  long keepalive_min_client_interval_ms = 10'000;
   ServiceLimits limits;
 
   /// Names the offending option in flag terms ("threads", "max_nodes"...).
@@ -44,8 +55,9 @@ class GeodesicServer {
   std::shared_ptr<grpc::Channel> InProcessChannel();
 
   /// Reports NOT_SERVING, stops accepting calls, lets in-flight calls finish for up to `grace`,
-  /// then cancels the rest (their solves stop at the next step or iteration) and returns.
-  /// Idempotent.
+  /// then stops every solve still running through its stop token and cancels every call (a
+  /// solve ends within one integrator step or solver iteration, a blocked Write at once) and
+  /// returns when the last handler has. Idempotent.
   void Shutdown(std::chrono::milliseconds grace);
 
  private:

@@ -41,22 +41,44 @@ grpc::Status ClientGone() {
   return grpc::Status(grpc::StatusCode::CANCELLED, "client went away while streaming");
 }
 
-template <typename Response>
-bool WriteSampleBatches(const std::vector<Sample>& samples, int batch_size,
-                        grpc::ServerWriter<Response>* writer) {
-  Response response;
-  const size_t batch = static_cast<size_t>(batch_size);
-  for (size_t first = 0; first < samples.size(); first += batch) {
-    response.Clear();
-    v1::SampleBatch* out = response.mutable_samples();
-    out->set_first_index(static_cast<int>(first));
-    const size_t end = std::min(samples.size(), first + batch);
-    out->mutable_samples()->Reserve(static_cast<int>(end - first));
-    for (size_t i = first; i < end; ++i) SampleToProto(samples[i], out->add_samples());
-    // (No buffer_hint here: combined with WriteLast below it hangs the stream in gRPC 1.51.)
-    if (!writer->Write(response)) return false;
+grpc::Status PeerBusy(const std::string& address, int cap) {
+  return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                      fmt::format("client {} already has {} solve streams open, this server's "
+                                  "per-client cap; retry with backoff when one has ended",
+                                  address, cap));
+}
+
+grpc::Status OutputFull(std::int64_t used, std::int64_t capacity) {
+  return grpc::Status(
+      grpc::StatusCode::RESOURCE_EXHAUSTED,
+      fmt::format("server busy: {} of its {} bytes of answer buffers are held by streams waiting "
+                  "on their readers; retry with backoff",
+                  used, capacity));
+}
+
+grpc::Status ShuttingDown() {
+  return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                      "server shutting down; retry on another replica");
+}
+
+// Progress messages are thinned out after the first kProgressEvery iterations (then one at each
+// power of two), so that the progress of a long solve fits in the stream's flow-control window
+// and its Write never waits on a client that does not read while the solve holds its slot.
+constexpr int kProgressEvery = 256;
+
+bool ProgressDue(int iteration) {
+  return iteration < kProgressEvery || (iteration & (iteration - 1)) == 0;
+}
+
+// Samples a stream may carry: the sampling's count, or its step's count over the span (when the
+// span is known: `span` > 0), within the server's sample cap.
+std::int64_t SampleCountBound(const Sampling& sampling, double span) {
+  if (sampling.count > 0) return std::min<std::int64_t>(sampling.count, sampling.max_samples);
+  if (sampling.step > 0 && span > 0 && span / sampling.step < 1e12) {
+    return std::min<std::int64_t>(static_cast<std::int64_t>(span / sampling.step) + 2,
+                                  sampling.max_samples);
   }
-  return true;
+  return sampling.max_samples;
 }
 
 }  // namespace
@@ -75,6 +97,7 @@ struct GeodesicServiceImpl::StopPolicy {
   StopSignal signal;
   bool server_cap_binds = false;
   double server_cap_s = 0;
+  std::atomic<bool> shutdown{false};  // stopped by StopAllSolves
 
   StopPolicy(grpc::ServerContext* context, double max_solve_seconds)
       : server_cap_s(max_solve_seconds) {
@@ -96,6 +119,12 @@ struct GeodesicServiceImpl::StopPolicy {
 
   // The status for a solve that core reports as stopped.
   grpc::Status Stopped(grpc::ServerContext* context, double elapsed_s) const {
+    if (shutdown.load()) {
+      return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                          fmt::format("server shutting down: solve stopped after {:.3f} s at the "
+                                      "end of its grace period; retry on another replica",
+                                      elapsed_s));
+    }
     const bool client_deadline_passed =
         context->deadline() != std::chrono::system_clock::time_point::max() &&
         std::chrono::system_clock::now() >= context->deadline();
@@ -132,14 +161,95 @@ class GeodesicServiceImpl::SolveSlot {
   }
   SolveSlot(const SolveSlot&) = delete;
   SolveSlot& operator=(const SolveSlot&) = delete;
-  ~SolveSlot() {
-    if (in_flight_ != nullptr) in_flight_->fetch_sub(1);
-  }
+  ~SolveSlot() { Release(); }
   bool acquired() const { return in_flight_ != nullptr; }
+  /// Frees the slot when the computation ends, before the answer is written.
+  void Release() {
+    if (in_flight_ != nullptr) in_flight_->fetch_sub(1);
+    in_flight_ = nullptr;
+  }
 
  private:
   std::atomic<int>* in_flight_ = nullptr;
 };
+
+// A solve stream after its request was accepted: the stop policy, the slot (released when the
+// computation ends), the stream's share of the output budget and the write deadline.
+struct GeodesicServiceImpl::Stream {
+  grpc::ServerContext* context;
+  StopPolicy& stop;
+  SolveSlot& slot;
+  OutputReservation& output;
+  WriteWatchdog& watchdog;
+  bool write_deadline_passed = false;
+
+  // One message under the write deadline; false when the client is gone or did not take it in
+  // time.
+  template <typename Response>
+  bool Write(grpc::ServerWriter<Response>* writer, const Response& message) {
+    WriteWatchdog::Scope scope(&watchdog, context);
+    const bool ok = writer->Write(message);
+    if (scope.fired()) write_deadline_passed = true;
+    return ok && !write_deadline_passed;
+  }
+
+  // The samples in batches; each batch written gives its bytes back to the output budget.
+  template <typename Response>
+  bool WriteSampleBatches(const std::vector<Sample>& samples, int batch_size,
+                          grpc::ServerWriter<Response>* writer) {
+    Response response;
+    const size_t batch = static_cast<size_t>(batch_size);
+    for (size_t first = 0; first < samples.size(); first += batch) {
+      response.Clear();
+      v1::SampleBatch* out = response.mutable_samples();
+      out->set_first_index(static_cast<int>(first));
+      const size_t end = std::min(samples.size(), first + batch);
+      out->mutable_samples()->Reserve(static_cast<int>(end - first));
+      for (size_t i = first; i < end; ++i) SampleToProto(samples[i], out->add_samples());
+      // (No buffer_hint here: combined with WriteLast below it hangs the stream in gRPC 1.51.)
+      if (!Write(writer, response)) return false;
+      output.Release(static_cast<std::int64_t>(response.ByteSizeLong()));
+    }
+    return true;
+  }
+
+  // The summary goes out together with the OK status (one transport operation), still under the
+  // write deadline.
+  template <typename Response>
+  void WriteLast(grpc::ServerWriter<Response>* writer, const Response& message) {
+    WriteWatchdog::Scope scope(&watchdog, context);
+    writer->WriteLast(message, grpc::WriteOptions());
+    if (scope.fired()) write_deadline_passed = true;
+  }
+
+  // The status of a stream whose Write failed.
+  grpc::Status WriteFailed() const {
+    if (write_deadline_passed) {
+      return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                          fmt::format("write deadline: the client did not read the stream for "
+                                      "{:.3g} s",
+                                      std::chrono::duration<double>(watchdog.timeout()).count()));
+    }
+    if (stop.shutdown.load()) return ShuttingDown();
+    return ClientGone();
+  }
+};
+
+GeodesicServiceImpl::GeodesicServiceImpl(ServiceLimits limits)
+    : limits_(limits),
+      output_budget_(limits.max_pending_output_bytes),
+      peer_limits_(limits.SolvesPerPeer()),
+      watchdog_(std::make_unique<WriteWatchdog>(std::chrono::milliseconds(
+          static_cast<long>(std::min(limits.write_timeout_seconds, 1e9) * 1e3)))) {}
+
+void GeodesicServiceImpl::StopAllSolves() {
+  std::lock_guard<std::mutex> lock(stops_mutex_);
+  stopping_ = true;
+  for (StopPolicy* stop : stops_) {
+    stop->shutdown.store(true);
+    stop->signal.RequestCancel();
+  }
+}
 
 template <typename Body>
 grpc::Status GeodesicServiceImpl::Handle(std::string_view rpc, grpc::ServerContext* context,
@@ -166,12 +276,34 @@ grpc::Status GeodesicServiceImpl::HandleSolve(std::string_view rpc, grpc::Server
                                               Prepare&& prepare, Run&& run) {
   return Handle(rpc, context, robot, metric, [&](Call& call) -> grpc::Status {
     // Malformed requests are INVALID_ARGUMENT even when the server is busy: validate first.
-    auto solver = prepare(call);
+    std::int64_t answer_bytes = 0;
+    auto solver = prepare(call, &answer_bytes);
     if (!solver.ok()) return ToGrpcStatus(solver.status());
+    if (answer_bytes > limits_.max_stream_output_bytes) {
+      return ToGrpcStatus(InvalidArgumentError(
+          "sampling", fmt::format("the answer would take up to {} bytes, more than this server's "
+                                  "cap of {} bytes per stream; ask for fewer samples",
+                                  answer_bytes, limits_.max_stream_output_bytes)));
+    }
+    PeerLimits::Slot peer(&peer_limits_, PeerAddress(context->peer()));
+    if (!peer.acquired()) return PeerBusy(peer.address(), peer_limits_.cap());
+    OutputReservation output(&output_budget_, answer_bytes);
+    if (!output.acquired()) return OutputFull(output_budget_.used(), output_budget_.capacity());
     SolveSlot slot(&in_flight_, limits_.max_concurrent_solves);
     if (!slot.acquired()) return Busy(limits_.max_concurrent_solves);
     StopPolicy stop(context, limits_.max_solve_seconds);
-    return run(call, *solver, stop);
+    {
+      std::lock_guard<std::mutex> lock(stops_mutex_);
+      if (stopping_) return ShuttingDown();
+      stops_.insert(&stop);
+    }
+    ++streams_open_;
+    Stream stream{context, stop, slot, output, *watchdog_};
+    grpc::Status status = run(call, *solver, stream);
+    --streams_open_;
+    std::lock_guard<std::mutex> lock(stops_mutex_);
+    stops_.erase(&stop);
+    return status;
   });
 }
 
@@ -179,29 +311,32 @@ grpc::Status GeodesicServiceImpl::Shoot(grpc::ServerContext* context,
                                         const v1::ShootRequest* request,
                                         grpc::ServerWriter<v1::ShootResponse>* writer) {
   int batch = 0;
-  const auto prepare = [&](Call& call) -> StatusOr<ShootingSolver> {
+  const auto prepare = [&](Call& call, std::int64_t* answer_bytes) -> StatusOr<ShootingSolver> {
     StatusOr<int> b = BatchSizeFromProto(request->batch_size(), limits_);
     if (!b.ok()) return b.status();
     batch = *b;
     StatusOr<ShootInput> in = ShootFromProto(*request, limits_);
     if (!in.ok()) return in.status();
+    *answer_bytes = EstimateAnswerBytes(SampleCountBound(in->problem.sampling, in->problem.t_final),
+                                        call.model.metric->dim());
     return ShootingSolver::Create(*call.model.metric, std::move(in->problem), in->settings);
   };
-  const auto run = [&](Call& call, const ShootingSolver& solver, StopPolicy& stop) -> grpc::Status {
-    ShootingResult result = solver.Run(&stop.signal);
+  const auto run = [&](Call& call, const ShootingSolver& solver, Stream& stream) -> grpc::Status {
+    ShootingResult result = solver.Run(&stream.stop.signal);
+    stream.slot.Release();
     call.log.Set("outcome", std::string(ShootingOutcomeName(result.outcome)));
     call.log.Set("steps", std::int64_t{result.steps});
     if (result.outcome == ShootingOutcome::kCancelled ||
         result.outcome == ShootingOutcome::kDeadline) {
-      return stop.Stopped(context, call.log.ElapsedSeconds());
+      return stream.stop.Stopped(context, call.log.ElapsedSeconds());
     }
     call.log.Set("samples", static_cast<std::int64_t>(result.samples.size()));
-    if (!WriteSampleBatches(result.samples, batch, writer)) return ClientGone();
+    if (!stream.WriteSampleBatches(result.samples, batch, writer)) return stream.WriteFailed();
     v1::ShootResponse response;
     ShootSummaryToProto(result, response.mutable_summary());
     response.mutable_summary()->set_server_seconds(call.log.ElapsedSeconds());
-    // The last message goes out together with the OK status (one transport operation).
-    writer->WriteLast(response, grpc::WriteOptions());
+    stream.WriteLast(writer, response);
+    if (stream.write_deadline_passed) return stream.WriteFailed();
     return grpc::Status::OK;
   };
   return HandleSolve(kShoot, context, request->robot(), request->metric(), prepare, run);
@@ -211,19 +346,28 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
     grpc::ServerContext* context, const v1::SolveTwoPointRequest* request,
     grpc::ServerWriter<v1::SolveTwoPointResponse>* writer) {
   int batch = 0;
-  const auto prepare = [&](Call& call) -> StatusOr<TwoPointSolver> {
+  const auto prepare = [&](Call& call, std::int64_t* answer_bytes) -> StatusOr<TwoPointSolver> {
     StatusOr<int> b = BatchSizeFromProto(request->batch_size(), limits_);
     if (!b.ok()) return b.status();
     batch = *b;
     StatusOr<TwoPointInput> in = TwoPointFromProto(*request, *call.model.robot, limits_);
     if (!in.ok()) return in.status();
     call.log.Set("nodes", std::int64_t{in->problem.nodes});
+    if (in->problem.sampling) {
+      *answer_bytes = EstimateAnswerBytes(
+          SampleCountBound(*in->problem.sampling, in->problem.time_scaling.duration),
+          call.model.metric->dim());
+    } else {
+      *answer_bytes = EstimateAnswerBytes(0, call.model.metric->dim());
+    }
     return TwoPointSolver::Create(*call.model.metric, std::move(in->problem), in->settings);
   };
-  const auto run = [&](Call& call, const TwoPointSolver& solver, StopPolicy& stop) -> grpc::Status {
+  const auto run = [&](Call& call, const TwoPointSolver& solver, Stream& stream) -> grpc::Status {
+    StopPolicy& stop = stream.stop;
     SolveControl control{&stop.signal, {}};
     if (request->report_progress()) {
       control.progress = [&](const SolverProgress& p) {
+        if (!ProgressDue(p.iteration)) return;
         v1::SolveTwoPointResponse response;
         v1::Progress* out = response.mutable_progress();
         out->set_iteration(p.iteration);
@@ -232,10 +376,12 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
         out->set_inf_du(p.inf_du);
         out->set_elapsed_seconds(call.log.ElapsedSeconds());
         // A failed write means the client is gone: stop at the next iteration.
-        if (!writer->Write(response)) stop.signal.RequestCancel();
+        if (!stream.Write(writer, response)) stop.signal.RequestCancel();
       };
     }
     StatusOr<TwoPointResult> result = solver.Solve(control);
+    stream.slot.Release();
+    if (stream.write_deadline_passed) return stream.WriteFailed();
     if (!result.ok()) return ToGrpcStatus(result.status());
     call.log.Set("outcome", std::string(TwoPointOutcomeName(result->outcome)));
     call.log.Set("iterations", std::int64_t{result->iterations});
@@ -244,12 +390,13 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
       return stop.Stopped(context, call.log.ElapsedSeconds());
     }
     call.log.Set("samples", static_cast<std::int64_t>(result->samples.size()));
-    if (!WriteSampleBatches(result->samples, batch, writer)) return ClientGone();
+    if (!stream.WriteSampleBatches(result->samples, batch, writer)) return stream.WriteFailed();
     v1::SolveTwoPointResponse response;
     v1::TwoPointSummary* summary = response.mutable_summary();
     TwoPointSummaryToProto(*result, summary);
     summary->mutable_timings()->set_server_seconds(call.log.ElapsedSeconds());
-    writer->WriteLast(response, grpc::WriteOptions());
+    stream.WriteLast(writer, response);
+    if (stream.write_deadline_passed) return stream.WriteFailed();
     return grpc::Status::OK;
   };
   return HandleSolve(kSolveTwoPoint, context, request->robot(), request->metric(), prepare, run);

@@ -20,6 +20,21 @@ struct ServiceLimits {
       4;  ///< in-flight Shoot + SolveTwoPoint calls; more: RESOURCE_EXHAUSTED
   double max_solve_seconds =
       300;  ///< server-side deadline of a solve (the client's may be shorter)
+  /// Solve streams one client address may have open (computing or writing); 0: half of
+  /// max_concurrent_solves, rounded up; more: RESOURCE_EXHAUSTED.
+  int max_solves_per_peer = 0;
+  /// Bytes of computed answers waiting on their readers, server-wide (a solve reserves its
+  /// answer's upper size estimate before it starts); beyond: RESOURCE_EXHAUSTED.
+  long max_pending_output_bytes = 256L << 20;
+  /// Largest answer (estimated encoded bytes) of one stream; beyond: INVALID_ARGUMENT.
+  long max_stream_output_bytes = 64L << 20;
+  /// A Write the client does not take within this ends the stream (DEADLINE_EXCEEDED).
+  double write_timeout_seconds = 30;
+
+  /// max_solves_per_peer with its default resolved.
+  int SolvesPerPeer() const {
+    return max_solves_per_peer > 0 ? max_solves_per_peer : (max_concurrent_solves + 1) / 2;
+  }
 
   /// Names the offending field ("max_nodes") in flag terms.
   Status Validate() const;
