@@ -186,6 +186,17 @@ int Run(int argc, char** argv) {
            {{"drain_s",
              std::chrono::duration<double>(std::chrono::steady_clock::now() - drain_start).count()},
             {"requests_served", std::int64_t{(*server)->service().requests_served()}}});
+  // Last resort for what comes after the drain (destructors, gRPC's and Ipopt's global
+  // clean-up, seen to take over a second with clients still connected): the process is gone by
+  // the hard deadline whatever it is doing.
+  std::thread([hard_deadline = drain_start + grace + std::chrono::milliseconds(950),
+               json = log_format == "json"] {
+    std::this_thread::sleep_until(hard_deadline);
+    std::fputs(json ? "{\"level\":\"warning\",\"event\":\"exit_forced\"}\n"
+                    : "exit_forced: clean-up after the drain overran the grace\n",
+               stderr);
+    std::_Exit(0);
+  }).detach();
   server->reset();
   return 0;
 }

@@ -17,6 +17,10 @@
 
 namespace geodesic::server {
 
+namespace {
+constexpr auto kCancelAfterStop = std::chrono::milliseconds(250);
+}  // namespace
+
 Status ServiceLimits::Validate() const {
   if (max_nodes < 2 || max_nodes > TwoPointProblem::kMaxNodes) {
     return InvalidArgumentError("max_nodes", fmt::format("must be in [2, {}], got {}",
@@ -160,7 +164,9 @@ void GeodesicServer::Shutdown(std::chrono::milliseconds grace) {
     std::unique_lock<std::mutex> lock(mutex);
     if (!done_cv.wait_until(lock, deadline, [&] { return done; })) service_.StopAllSolves();
   });
-  server_->Shutdown(std::chrono::system_clock::now() + grace);
+  // gRPC's own cancellation of every call comes a moment later, so that the solves' clients get
+  // the shutdown status rather than gRPC's generic "Cancelling all calls".
+  server_->Shutdown(std::chrono::system_clock::now() + grace + kCancelAfterStop);
   server_->Wait();
   {
     std::lock_guard<std::mutex> lock(mutex);

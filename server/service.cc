@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <grpc/grpc.h>
 
 #include "convert.h"
 #include "geodesic/metric.h"
@@ -98,9 +99,11 @@ struct GeodesicServiceImpl::StopPolicy {
   bool server_cap_binds = false;
   double server_cap_s = 0;
   std::atomic<bool> shutdown{false};  // stopped by StopAllSolves
+  std::atomic<bool> writing{false};   // the computation has ended: the answer is being written
+  grpc::ServerContext* call;
 
   StopPolicy(grpc::ServerContext* context, double max_solve_seconds)
-      : server_cap_s(max_solve_seconds) {
+      : server_cap_s(max_solve_seconds), call(context) {
     using std::chrono::duration_cast;
     const auto now_steady = StopSignal::Clock::now();
     auto budget = std::chrono::duration<double>(max_solve_seconds);
@@ -183,6 +186,12 @@ struct GeodesicServiceImpl::Stream {
   WriteWatchdog& watchdog;
   bool write_deadline_passed = false;
 
+  // The computation has ended: free the slot before writing.
+  void ComputationDone() {
+    slot.Release();
+    stop.writing.store(true);
+  }
+
   // One message under the write deadline; false when the client is gone or did not take it in
   // time.
   template <typename Response>
@@ -248,6 +257,15 @@ void GeodesicServiceImpl::StopAllSolves() {
   for (StopPolicy* stop : stops_) {
     stop->shutdown.store(true);
     stop->signal.RequestCancel();
+    // A computing solve returns its UNAVAILABLE through the normal path (sent before the call
+    // completes). A handler blocked in Write is unblocked by cancelling its call with the status
+    // (the call is alive: its handler leaves stops_, under this mutex, before it returns).
+    if (stop->writing.load()) {
+      grpc_call_cancel_with_status(stop->call->c_call(), GRPC_STATUS_UNAVAILABLE,
+                                   "server shutting down: the stream was cut at the end of the "
+                                   "grace period; retry on another replica",
+                                   nullptr);
+    }
   }
 }
 
@@ -323,7 +341,7 @@ grpc::Status GeodesicServiceImpl::Shoot(grpc::ServerContext* context,
   };
   const auto run = [&](Call& call, const ShootingSolver& solver, Stream& stream) -> grpc::Status {
     ShootingResult result = solver.Run(&stream.stop.signal);
-    stream.slot.Release();
+    stream.ComputationDone();
     call.log.Set("outcome", std::string(ShootingOutcomeName(result.outcome)));
     call.log.Set("steps", std::int64_t{result.steps});
     if (result.outcome == ShootingOutcome::kCancelled ||
@@ -380,7 +398,7 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
       };
     }
     StatusOr<TwoPointResult> result = solver.Solve(control);
-    stream.slot.Release();
+    stream.ComputationDone();
     if (stream.write_deadline_passed) return stream.WriteFailed();
     if (!result.ok()) return ToGrpcStatus(result.status());
     call.log.Set("outcome", std::string(TwoPointOutcomeName(result->outcome)));

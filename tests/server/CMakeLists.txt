@@ -12,6 +12,10 @@ foreach(src ${GEODESIC_SERVER_TESTS})
   target_include_directories(server_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(server_${name} PRIVATE geodesic_server_lib geodesic_warnings GTest::gtest
                         GTest::gtest_main)
+  # server_process.h runs the real binary.
+  target_compile_definitions(server_${name}
+                             PRIVATE GEODESIC_SERVER_BINARY="$<TARGET_FILE:geodesic_server>")
+  add_dependencies(server_${name} geodesic_server)
   gtest_discover_tests(server_${name} TEST_PREFIX "server." DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 120 ENVIRONMENT "${GEODESIC_SERVER_TEST_ENV}")
 endforeach()

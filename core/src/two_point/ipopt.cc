@@ -26,10 +26,15 @@ using Ipopt::Number;
 
 // Never destroyed: thread-local application holders lock it during their own destruction at
 // thread exit, which may come after static destructors of other translation units.
-std::mutex& IpoptMutex() {
-  static auto* mutex = new std::mutex;
+std::timed_mutex& IpoptMutex() {
+  static auto* mutex = new std::timed_mutex;
   return *mutex;
 }
+
+// How often a solve waiting for the Ipopt lock checks its stop signal: a queue of waiting
+// solves must stop at once (a server shutting down, a client leaving), not one by one as each
+// gets the lock and reaches its first iteration.
+constexpr auto kLockPoll = std::chrono::milliseconds(2);
 
 Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication() {
   // No console journal: Ipopt prints nothing to stdout, whatever the options say.
@@ -45,7 +50,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication() {
 // Destroys an application under the Ipopt lock: its algorithm owns a MUMPS instance.
 void ReleaseApplication(Ipopt::SmartPtr<Ipopt::IpoptApplication>* app) {
   if (Ipopt::IsNull(*app)) return;
-  std::lock_guard<std::mutex> lock(IpoptMutex());
+  std::lock_guard<std::timed_mutex> lock(IpoptMutex());
   *app = nullptr;
 }
 
@@ -441,7 +446,20 @@ IpoptRun SolveEnergyWithIpopt(const EnergyProblem& problem, const IpoptSettings&
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   const auto t_wait = Clock::now();
   {
-    std::lock_guard<std::mutex> lock(IpoptMutex());
+    std::unique_lock<std::timed_mutex> lock(IpoptMutex(), std::defer_lock);
+    const StopSignal* stop = settings.monitor->stop();
+    while (!lock.try_lock_for(kLockPoll)) {
+      const StopReason reason = stop != nullptr ? stop->Check() : StopReason::kNone;
+      if (reason != StopReason::kNone) {
+        run.wait_s = Seconds(t_wait, Clock::now());
+        run.status = IpoptStatusName(Ipopt::User_Requested_Stop);
+        run.outcome = OutcomeFromStop(reason);
+        run.message = "stopped while waiting for the process-wide Ipopt lock";
+        run.nodes = problem.start;  // the last iterate is where it would have started
+        if (settings.derivative_test) ReleaseApplication(&own_app);
+        return run;
+      }
+    }
     const auto t_start = Clock::now();
     run.wait_s = Seconds(t_wait, t_start);
     const Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(nlp);
