@@ -14,6 +14,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "geodesic/stop.h"
+#include "geodesic/urdf_cache.h"
 #include "geodesic/v1/geodesic.grpc.pb.h"
 #include "peer_limits.h"
 #include "service_limits.h"
@@ -78,6 +79,8 @@ class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Servic
                            Run&& run);
 
   ServiceLimits limits_;
+  /// Parsed URDF robots of recent requests (a planner sends the same URDF every time).
+  UrdfCache urdf_cache_{32, 64u << 20};
   std::atomic<int> in_flight_{0};
   std::atomic<long> served_{0};
   std::atomic<int> streams_open_{0};
