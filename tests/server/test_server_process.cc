@@ -114,7 +114,10 @@ grpc::Status SendOversizedShoot(grpc::Channel* channel, const grpc::Slice& paylo
 // Defect 2: a 1000 MiB request took the server from 19 MB to 1024 MB resident before the
 // message cap rejected it. gRPC's ResourceQuota (--max-memory-bytes) now bounds what requests in
 // transit may hold: past it gRPC cancels the streams holding the buffers (RESOURCE_EXHAUSTED).
-// Four concurrent 1 GiB requests, twice: the peak RSS stays under start + quota + 64 MiB.
+// Four concurrent 1 GiB requests, twice: the peak RSS stays under start + quota + 128 MiB (the
+// quota is enforced by reclaiming after allocations, so four connections reading at once
+// overshoot it: peaks of start + 177..201 MiB seen with a 128 MiB quota; one 1 GiB request
+// without the quota peaks at 1045 MiB).
 TEST(ServerProcess, FloodOfOneGiBRequestsKeepsRssUnderTheMemoryBound) {
   constexpr long kQuotaMiB = 128;
   ServerProcess server({"--max-memory-bytes", std::to_string(kQuotaMiB << 20)});
@@ -155,7 +158,7 @@ TEST(ServerProcess, FloodOfOneGiBRequestsKeepsRssUnderTheMemoryBound) {
   for (const grpc::Status& s : statuses) {
     EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
   }
-  EXPECT_LT(peak_mib, start_mib + kQuotaMiB + 64);
+  EXPECT_LT(peak_mib, start_mib + kQuotaMiB + 128);
   // And the server still serves.
   auto stub = StubFor(server);
   const auto shoot = CallShoot(stub.get(), PaperShoot('b'));
