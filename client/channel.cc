@@ -5,10 +5,21 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 namespace geodesic::cli {
 namespace {
+
+bool ReadTextFile(const std::string& path, std::string* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream text;
+  text << in.rdbuf();
+  *out = text.str();
+  return true;
+}
 
 struct HostPort {
   std::string host, port;
@@ -121,8 +132,35 @@ std::optional<std::string> ResolveTarget(const std::string& server, std::string*
   return (common_family == AF_INET6 ? "ipv6:" : "ipv4:") + addresses;
 }
 
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target) {
+std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
+                                           const ChannelSecurity& security, std::string* error) {
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
   grpc::ChannelArguments args;
+  if (!security.ca_file.empty()) {
+    grpc::SslCredentialsOptions tls;
+    if (!ReadTextFile(security.ca_file, &tls.pem_root_certs)) {
+      *error = "--tls-ca: cannot read " + security.ca_file;
+      return nullptr;
+    }
+    if (security.cert_file.empty() != security.key_file.empty()) {
+      *error = "--tls-cert and --tls-key go together";
+      return nullptr;
+    }
+    if (!security.cert_file.empty() && (!ReadTextFile(security.cert_file, &tls.pem_cert_chain) ||
+                                        !ReadTextFile(security.key_file, &tls.pem_private_key))) {
+      *error =
+          "--tls-cert/--tls-key: cannot read " + security.cert_file + " or " + security.key_file;
+      return nullptr;
+    }
+    credentials = grpc::SslCredentials(tls);
+    if (!security.server_name.empty()) {
+      args.SetSslTargetNameOverride(security.server_name);
+    }
+  } else if (!security.cert_file.empty() || !security.key_file.empty() ||
+             !security.server_name.empty()) {
+    *error = "--tls-cert, --tls-key and --tls-server-name need --tls-ca";
+    return nullptr;
+  }
   args.SetLoadBalancingPolicyName("round_robin");
   // Every RPC of the service is read-only, so retrying is safe. CANCELLED is retried as well:
   // a server that is draining (SIGTERM) cancels calls that reached it but were not yet handed to
@@ -144,7 +182,7 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target) {
   // Large two-point trajectories arrive in many batches; no single message is near 4 MB, but
   // a generous receive cap keeps a big EvaluateMetric of a many-joint robot from failing.
   args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
-  return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+  return grpc::CreateCustomChannel(target, credentials, args);
 }
 
 bool WaitForServer(grpc::Channel& channel, std::chrono::system_clock::time_point deadline) {

@@ -22,10 +22,20 @@ namespace geodesic::cli {
 /// port").
 std::optional<std::string> ResolveTarget(const std::string& server, std::string* error);
 
+/// TLS of a channel: PEM files; ca_file empty means plaintext.
+struct ChannelSecurity {
+  std::string ca_file;    ///< CA of the server certificate
+  std::string cert_file;  ///< client certificate (mutual TLS), with key_file
+  std::string key_file;
+  std::string server_name;  ///< overrides the name checked against the certificate
+};
+
 /// A channel to `target` with the round_robin load-balancing policy, and a retry policy that
 /// retries UNAVAILABLE up to 3 attempts (every RPC of this service is read-only, so a retry on
 /// another replica is safe; this is what lets a multi-server run survive one server going away).
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target);
+/// nullptr with *error when a TLS file cannot be read or the flags do not go together.
+std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
+                                           const ChannelSecurity& security, std::string* error);
 
 /// Waits until the channel is connected or the deadline passes. Returns true when connected.
 bool WaitForServer(grpc::Channel& channel, std::chrono::system_clock::time_point deadline);

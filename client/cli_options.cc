@@ -1,6 +1,7 @@
 #include "cli_options.h"
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 
 #include "channel.h"
@@ -28,6 +29,31 @@ void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, bool with_f
                   "unreachable server is reported when it passes (exit code 4)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app->add_option("--tls-ca", options->tls_ca,
+                  "Connect with TLS, trusting the server certificate's CA in this PEM file "
+                  "(default: plaintext)")
+      ->envname("GEODESIC_TLS_CA")
+      ->check(CLI::ExistingFile);
+  app->add_option("--tls-cert", options->tls_cert,
+                  "Client certificate, PEM, for a server that requires one (mutual TLS; with "
+                  "--tls-key and --tls-ca)")
+      ->envname("GEODESIC_TLS_CLIENT_CERT")
+      ->check(CLI::ExistingFile);
+  app->add_option("--tls-key", options->tls_key, "Private key of --tls-cert, PEM")
+      ->envname("GEODESIC_TLS_CLIENT_KEY")
+      ->check(CLI::ExistingFile);
+  app->add_option("--tls-server-name", options->tls_server_name,
+                  "Name to check the server certificate against (default: the --server host)");
+  app->add_option("--token", options->token,
+                  "Bearer token for a server started with --auth-token-file (sent as "
+                  "\"authorization: Bearer <token>\"); prefer the environment variable, which "
+                  "stays out of the process list")
+      ->envname("GEODESIC_TOKEN");
+  app->add_option("--token-file", options->token_file,
+                  "Read the bearer token from this file (surrounding whitespace dropped), e.g. a "
+                  "mounted secret; --token wins")
+      ->envname("GEODESIC_TOKEN_FILE")
+      ->check(CLI::ExistingFile);
   if (with_format) {
     app->add_option_function<std::string>(
            "--format",
@@ -152,7 +178,17 @@ std::shared_ptr<grpc::Channel> Connect(const ConnectionOptions& options, int* ex
     *exit_code = kExitUsage;
     return nullptr;
   }
-  std::shared_ptr<grpc::Channel> channel = MakeChannel(*target);
+  ChannelSecurity security;
+  security.ca_file = options.tls_ca;
+  security.cert_file = options.tls_cert;
+  security.key_file = options.tls_key;
+  security.server_name = options.tls_server_name;
+  std::shared_ptr<grpc::Channel> channel = MakeChannel(*target, security, &error);
+  if (channel == nullptr) {
+    std::cerr << "error: " << error << '\n';
+    *exit_code = kExitUsage;
+    return nullptr;
+  }
   if (!WaitForServer(*channel, options.Deadline())) {
     std::cerr << "error: server " << options.server << " unreachable: not connected within "
               << FormatNumber(options.deadline_s, 6) << " s (--deadline); channel state "
@@ -166,6 +202,15 @@ std::shared_ptr<grpc::Channel> Connect(const ConnectionOptions& options, int* ex
 
 void PrepareContext(const ConnectionOptions& options, grpc::ClientContext* context) {
   context->set_deadline(options.Deadline());
+  std::string token = options.token;
+  if (token.empty() && !options.token_file.empty()) {
+    std::ifstream in(options.token_file);
+    std::getline(in, token, '\0');
+    const size_t first = token.find_first_not_of(" \t\r\n");
+    const size_t last = token.find_last_not_of(" \t\r\n");
+    token = first == std::string::npos ? "" : token.substr(first, last - first + 1);
+  }
+  if (!token.empty()) context->AddMetadata("authorization", "Bearer " + token);
 }
 
 std::string DescribeQuery(const geodesic::v1::Robot& robot, const geodesic::v1::Metric& metric) {

@@ -24,11 +24,22 @@ struct ConnectionOptions {
   double deadline_s = 30.0;
   OutputFormat format = OutputFormat::kTable;
   int repeat = 1;
+  /// TLS: the CA that signed the server's certificate (PEM file); empty: plaintext.
+  std::string tls_ca;
+  /// Client certificate and key (PEM files) for a server that asks for one (mutual TLS).
+  std::string tls_cert, tls_key;
+  /// Name to verify the server's certificate against, when it differs from the --server host.
+  std::string tls_server_name;
+  /// Bearer token sent as "authorization: Bearer <token>" (--token or GEODESIC_TOKEN).
+  std::string token;
+  /// A file holding the token (--token-file or GEODESIC_TOKEN_FILE; a mounted secret).
+  std::string token_file;
 
   std::chrono::system_clock::time_point Deadline() const;
 };
 
-/// Adds --server and --deadline (and --format, --repeat when asked) to a subcommand.
+/// Adds --server, --deadline, the TLS flags and --token (and --format, --repeat when asked) to a
+/// subcommand.
 void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, bool with_format,
                           bool with_repeat);
 
@@ -64,7 +75,7 @@ bool VectorFlag(const ModelOptions& options, const std::string& flag, const std:
 /// setting *exit_code) when the target is malformed or not connected before the deadline.
 std::shared_ptr<grpc::Channel> Connect(const ConnectionOptions& options, int* exit_code);
 
-/// Sets the deadline on a fresh context.
+/// Sets the deadline and the token on a fresh context.
 void PrepareContext(const ConnectionOptions& options, grpc::ClientContext* context);
 
 /// "planar2r, kinetic-energy metric" style one-line description of the query.

@@ -78,7 +78,7 @@ SummaryLines Summary(const v1::TwoPointSummary& s, const std::string& query,
   std::vector<double> v0(s.v0().begin(), s.v0().end());
   lines.push_back({"v0 = dq/ds(0)", FormatVector(v0, 10) + " rad"});
   bool wrapped = false;
-  for (int k : s.wrap()) wrapped = wrapped || k != 0;
+  for (std::int64_t k : s.wrap()) wrapped = wrapped || k != 0;
   if (wrapped) {
     std::vector<double> target(s.q1_target().begin(), s.q1_target().end());
     lines.push_back({"q1 reached as", FormatVector(target, 10) + " rad (q1 + 2πk)"});

@@ -2,8 +2,8 @@
 # tests and the benchmark run the real service in-process.
 find_package(CLI11 CONFIG REQUIRED)
 
-add_library(geodesic_server_lib convert.cc logging.cc peer_limits.cc server.cc service.cc
-            write_guard.cc)
+add_library(geodesic_server_lib answer_audit.cc auth.cc convert.cc logging.cc peer_limits.cc
+            server.cc service.cc write_guard.cc)
 target_include_directories(geodesic_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(geodesic_server_lib
   PUBLIC geodesic_core geodesic_proto geodesic_rpc_support gRPC::grpc++ spdlog::spdlog

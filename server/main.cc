@@ -105,6 +105,19 @@ int Run(int argc, char** argv) {
                  "Clients may send keepalive pings at most this often, ms; more often: GOAWAY "
                  "(too_many_pings) after two strikes")
       ->envname("GEODESIC_KEEPALIVE_MIN_CLIENT_INTERVAL_MS");
+  app.add_option("--tls-cert", options.tls.cert,
+                 "PEM certificate chain: serve TLS only (with --tls-key); empty: plaintext")
+      ->envname("GEODESIC_TLS_CERT");
+  app.add_option("--tls-key", options.tls.key, "PEM private key of --tls-cert")
+      ->envname("GEODESIC_TLS_KEY");
+  app.add_option("--tls-client-ca", options.tls.client_ca,
+                 "PEM CA: require client certificates signed by it (mutual TLS)")
+      ->envname("GEODESIC_TLS_CLIENT_CA");
+  app.add_option("--auth-token-file", options.auth_token_file,
+                 "File holding a bearer token: every RPC but health then needs "
+                 "\"authorization: Bearer <token>\", else UNAUTHENTICATED; re-read when the file "
+                 "changes (checked at most once a second)")
+      ->envname("GEODESIC_AUTH_TOKEN_FILE");
   app.add_option("--max-request-bytes", options.max_request_bytes,
                  "Largest accepted request message, bytes")
       ->envname("GEODESIC_MAX_REQUEST_BYTES");
@@ -152,6 +165,10 @@ int Run(int argc, char** argv) {
             {"port", std::int64_t{(*server)->port()}},
             {"threads", std::int64_t{options.threads}},
             {"max_concurrent_solves", std::int64_t{limits.max_concurrent_solves}},
+            {"tls", std::string(options.tls.cert.empty()        ? "off"
+                                : options.tls.client_ca.empty() ? "on"
+                                                                : "mutual")},
+            {"auth", std::string(options.auth_token_file.empty() ? "off" : "bearer token")},
             {"max_connection_age_ms", std::int64_t{options.max_connection_age_ms}}});
 
   int signal_number = 0;

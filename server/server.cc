@@ -101,10 +101,26 @@ StatusOr<std::unique_ptr<GeodesicServer>> GeodesicServer::Start(const ServerOpti
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   });
 
+  StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
+      MakeServerCredentials(options.tls);
+  if (!credentials.ok()) return credentials.status();
+  std::shared_ptr<TokenAuthenticator> authenticator;
+  if (!options.auth_token_file.empty()) {
+    StatusOr<std::shared_ptr<TokenAuthenticator>> a =
+        TokenAuthenticator::FromFile(options.auth_token_file);
+    if (!a.ok()) return a.status();
+    authenticator = std::move(*a);
+  }
+
   std::unique_ptr<GeodesicServer> server(new GeodesicServer(options.limits));
+  server->service_.set_authenticator(authenticator);
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen_address, grpc::InsecureServerCredentials(),
-                           &server->port_);
+  builder.AddListeningPort(options.listen_address, *credentials, &server->port_);
+  if (authenticator != nullptr) {
+    std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> creators;
+    creators.push_back(MakeAuthInterceptorFactory(authenticator));
+    builder.experimental().SetInterceptorCreators(std::move(creators));
+  }
   builder.RegisterService(&server->service_);
   // Without this, gRPC sets SO_REUSEPORT and a second server would silently share the port.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);

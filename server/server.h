@@ -9,6 +9,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "auth.h"
 #include "geodesic/status.h"
 #include "service.h"
 #include "service_limits.h"
@@ -36,6 +37,10 @@ struct ServerOptions {
   /// Clients may ping at most this often (keepalive enforcement); more often: GOAWAY after
   /// two strikes (ENHANCE_YOUR_CALM, "too_many_pings").
   long keepalive_min_client_interval_ms = 10'000;
+  /// TLS (auth.h); all empty: plaintext.
+  TlsFiles tls;
+  /// With a file, every RPC but health needs "authorization: Bearer <its content>".
+  std::string auth_token_file;
   ServiceLimits limits;
 
   /// Names the offending option in flag terms ("threads", "max_nodes"...).

@@ -273,6 +273,10 @@ grpc::Status GeodesicServiceImpl::Handle(std::string_view rpc, grpc::ServerConte
     call.log.SetStatus(rpc::GrpcCodeName(status.error_code()), status.error_message());
     return status;
   };
+  // (The interceptor has ended such a call already; this keeps any work from starting.)
+  if (auth_ != nullptr && !auth_->Allows(context->client_metadata())) {
+    return finish(Unauthenticated());
+  }
   StatusOr<Model> model = ModelFromProto(robot, metric, limits_, &urdf_cache_);
   if (!model.ok()) return finish(ToGrpcStatus(model.status()));
   call.model = std::move(*model);
@@ -460,6 +464,11 @@ grpc::Status GeodesicServiceImpl::ListRobots(grpc::ServerContext* context,
                                              v1::ListRobotsResponse* response) {
   ++served_;
   RequestLog log(kListRobots, context->peer());
+  if (auth_ != nullptr && !auth_->Allows(context->client_metadata())) {
+    const grpc::Status status = Unauthenticated();
+    log.SetStatus(rpc::GrpcCodeName(status.error_code()), status.error_message());
+    return status;
+  }
   for (const BuiltinRobot& entry : BuiltinRobots()) {
     RobotInfoToProto(*entry.robot, entry.description, response->add_robots());
   }

@@ -13,6 +13,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "auth.h"
 #include "geodesic/stop.h"
 #include "geodesic/urdf_cache.h"
 #include "geodesic/v1/geodesic.grpc.pb.h"
@@ -57,6 +58,9 @@ class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Servic
   /// UNAVAILABLE. Thread-safe; idempotent.
   void StopAllSolves();
 
+  /// Calls need this bearer token (null: none needed). Set before the server starts.
+  void set_authenticator(std::shared_ptr<TokenAuthenticator> auth) { auth_ = std::move(auth); }
+
  private:
   class SolveSlot;
   struct Call;
@@ -91,6 +95,7 @@ class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Servic
   std::mutex stops_mutex_;
   std::set<StopPolicy*> stops_;
   bool stopping_ = false;
+  std::shared_ptr<TokenAuthenticator> auth_;
 };
 
 }  // namespace geodesic::server

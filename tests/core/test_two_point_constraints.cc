@@ -158,7 +158,7 @@ TEST(TwoPointWrap, PeriodicJointTakesTheShortWayRound) {
   options.limits = JointLimits::Unbounded(2, /*periodic=*/false);
   const auto unwrapped = SolveTwoPoint(*metric, q0, q1, options);
   ASSERT_THAT(unwrapped, IsOk());
-  EXPECT_EQ(unwrapped->wrap, std::vector<int>({0, 0}));
+  EXPECT_EQ(unwrapped->wrap, std::vector<std::int64_t>({0, 0}));
   EXPECT_GT(unwrapped->length, wrapped->length);
 }
 

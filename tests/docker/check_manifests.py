@@ -188,6 +188,63 @@ class Manifests(unittest.TestCase):
             for flag in flag_names(argv):
                 self.assertIn(flag, text, f"geodesic health --help does not know {flag}")
 
+    # -- TLS and token overlays (compose.secure.yaml, k8s/secure/) --------------------------
+    def secure_compose(self):
+        return load_all(os.path.join(ARGS.repo_root, "docker", "compose.secure.yaml"))[0]
+
+    def secure_patch(self):
+        path = os.path.join(ARGS.repo_root, "docker", "k8s", "secure", "deployment-patch.yaml")
+        return load_all(path)[0]["spec"]["template"]["spec"]
+
+    def test_secure_compose_mounts_every_secret_it_names(self):
+        c = self.secure_compose()
+        declared = set(c["secrets"])
+        for name in ("geodesic", "cli"):
+            svc = c["services"][name]
+            for secret in svc["secrets"]:
+                self.assertIn(secret, declared)
+            for var, value in svc["environment"].items():
+                if str(value).startswith("/run/secrets/"):
+                    self.assertIn(value.rsplit("/", 1)[1], svc["secrets"], var)
+
+    def test_secure_k8s_mounts_secrets_read_only(self):
+        pod = self.secure_patch()
+        volumes = {v["name"]: v for v in pod["volumes"]}
+        container = pod["containers"][0]
+        mounts = {m["name"]: m for m in container["volumeMounts"]}
+        self.assertEqual(set(volumes), set(mounts))
+        for name, m in mounts.items():
+            self.assertIs(m.get("readOnly"), True, name)
+            self.assertIn("secretName", volumes[name]["secret"])
+        for e in container["env"]:
+            self.assertTrue(any(e["value"].startswith(m["mountPath"] + "/")
+                                for m in mounts.values()), e["name"])
+        k = os.path.join(ARGS.repo_root, "docker", "k8s", "secure", "kustomization.yaml")
+        self.assertIn("deployment-patch.yaml",
+                      [p["path"] for p in load_all(k)[0]["patches"]])
+
+    def test_secure_flags_exist(self):
+        if not ARGS.server or not ARGS.cli:
+            self.skipTest("needs --server and --cli binaries")
+        server_help = help_text(ARGS.server)
+        c = self.secure_compose()
+        names = list(c["services"]["geodesic"]["environment"])
+        names += [e["name"] for e in self.secure_patch()["containers"][0]["env"]]
+        for name in names:
+            self.assertIn(name, server_help, f"geodesic_server --help does not mention {name}")
+        cli_help = help_text(ARGS.cli, "solve")
+        for name in c["services"]["cli"]["environment"]:
+            self.assertIn(name, cli_help, f"geodesic solve --help does not mention {name}")
+        checks = [c["services"]["geodesic"]["healthcheck"]["test"][1:]]
+        container = self.secure_patch()["containers"][0]
+        for probe in ("readinessProbe", "livenessProbe", "startupProbe"):
+            checks.append(container[probe]["exec"]["command"])
+        health_help = help_text(ARGS.cli, "health")
+        for argv in checks:
+            self.assertEqual(argv[1], "health")
+            for flag in flag_names(argv):
+                self.assertIn(flag, health_help, f"geodesic health --help does not know {flag}")
+
 
 def main():
     global ARGS

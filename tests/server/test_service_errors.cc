@@ -187,6 +187,18 @@ std::vector<ErrorCase> Cases() {
           "Qd0Inf", [](auto* r) { r->set_qd0(0, kInf); }, kInvalid, "qd0[0]"),
       Shoot(
           "Qd0Missing", [](auto* r) { r->clear_qd0(); }, kInvalid, "qd0"),
+      // Defect 5 (issue 11): qd0 = 1e155 answered SINGULARITY ("rcond 0.4375 < 1e-10") with
+      // speed_sq = inf in its one sample.
+      Shoot(
+          "Qd0OverflowsTheSpeed",
+          [](auto* r) {
+            r->set_qd0(0, 1e155);
+            r->set_qd0(1, 1e155);
+          },
+          kInvalid, "qd0", "must be finite in double precision"),
+      Shoot(
+          "Q0BeyondTheCoordinateRange", [](auto* r) { r->set_q0(0, -1e300); }, kInvalid, "q0[0]",
+          "within ±1e15"),
       Shoot(
           "NegativeSpan", [](auto* r) { r->set_t_final(-1); }, kInvalid, "t_final"),
       Shoot(
@@ -290,6 +302,31 @@ std::vector<ErrorCase> Cases() {
           "Q1NaN", [](auto* r) { r->set_q1(0, kNaN); }, kInvalid, "q1[0]", "is NaN"),
       TwoPoint(
           "Q1WrongSize", [](auto* r) { r->add_q1(1.0); }, kInvalid, "q1", "expected 2"),
+      // Defect 3: q1 = (1e300, 1) answered NUMERICAL_FAILURE with Inf and NaN in every sample
+      // and wrap = INT32_MIN.
+      TwoPoint(
+          "Q1BeyondTheCoordinateRange", [](auto* r) { r->set_q1(0, 1e300); }, kInvalid, "q1[0]",
+          "must be within ±1e15"),
+      // Defect 4: duration 1e300 got FAILED_PRECONDITION naming "result.v0" (not a request field)
+      // after the whole solve; duration 1e-300 would give infinite velocities.
+      TwoPoint(
+          "DurationTooLong", [](auto* r) { r->mutable_time_scaling()->set_duration(1e300); },
+          kInvalid, "time_scaling.duration", "[1e-09, 1e+09]"),
+      TwoPoint(
+          "DurationTooShort", [](auto* r) { r->mutable_time_scaling()->set_duration(1e-300); },
+          kInvalid, "time_scaling.duration", "[1e-09, 1e+09]"),
+      TwoPoint(
+          "MetricSpeedTooHigh", [](auto* r) { r->mutable_time_scaling()->set_metric_speed(1e300); },
+          kInvalid, "time_scaling.metric_speed", "[1e-09, 1e+09]"),
+      TwoPoint(
+          "ViaBeyondTheCoordinateRange",
+          [](auto* r) {
+            auto* via = r->add_vias();
+            via->set_node(10);
+            via->add_q(0.5);
+            via->add_q(1e16);
+          },
+          kInvalid, "vias[0].q[1]", "within ±1e15"),
       TwoPoint(
           "Q0OutsideLimits",
           [](auto* r) {

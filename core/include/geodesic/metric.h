@@ -81,9 +81,17 @@ class Metric {
 
 using MetricPtr = std::shared_ptr<const Metric>;
 
-/// Checks that q has metric.dim() finite entries. The error names `field` and the index:
-/// "q0[2]: is NaN", "q0: expected 2 entries, got 3".
+/// Largest |q_i| of a configuration (radians, or metres for a prismatic joint). Beyond it a
+/// double resolves an angle to no better than 0.125 rad, and a wrap-around count of the
+/// difference of two such angles would no longer be exact in a double.
+inline constexpr double kMaxCoordinate = 1e15;
+
+/// Checks that q has metric.dim() finite entries within ±kMaxCoordinate. The error names `field`
+/// and the index: "q0[2]: is NaN", "q0: expected 2 entries, got 3", "q1[0]: must be within
+/// ±1e15, got 1e+300".
 Status ValidateConfiguration(const Metric& metric, const VectorRef& q, const std::string& field);
+/// The same for a configuration of `expected_size` joints without a metric at hand.
+Status ValidateCoordinates(const VectorRef& q, int expected_size, const std::string& field);
 
 /// Checks a vector of expected size with finite entries (velocities, weights, ...).
 Status ValidateFiniteVector(const VectorRef& v, int expected_size, const std::string& field);

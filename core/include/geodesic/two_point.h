@@ -9,6 +9,7 @@
 // SolveTwoPointRequest names them: "q1[0]", "nodes", "limits.lower[2]", "vias[1].node",
 // "initial_guess[3].q[0]", "options.tolerance", "time_scaling.duration", "sampling.count".
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -36,12 +37,17 @@ struct TimeScaling {
   double duration = 0.0;      ///< seconds, > 0; or
   double metric_speed = 0.0;  ///< > 0; the duration is length / metric_speed
 
+  /// Accepted ranges (beyond them the velocities v0/duration over- or underflow).
+  static constexpr double kMinDuration = 1e-9, kMaxDuration = 1e9;
+  static constexpr double kMinMetricSpeed = 1e-9, kMaxMetricSpeed = 1e9;
+
   static TimeScaling Duration(double seconds) { return {seconds, 0.0}; }
   static TimeScaling MetricSpeed(double speed) { return {0.0, speed}; }
   /// Names "time_scaling", "time_scaling.duration", "time_scaling.metric_speed".
   Status Validate() const;
   /// The duration of a path of this length (the one place where it is resolved). Errors name
-  /// time_scaling.metric_speed when the length is not finite and > 0 or the duration overflows.
+  /// time_scaling.metric_speed when the length is not finite and > 0 or the duration falls
+  /// outside [kMinDuration, kMaxDuration] (FAILED_PRECONDITION).
   StatusOr<double> DurationFor(double length) const;
 };
 
@@ -137,7 +143,7 @@ struct TwoPointResult {
   int iterations = 0;           ///< Newton plus Ipopt iterations
   std::vector<VectorXd> nodes;  ///< q_0 .. q_N of the discrete solution (after polish: resampled)
   VectorXd q1_target;           ///< the target actually reached (q1 + 2πk after wrap-around)
-  std::vector<int> wrap;        ///< k per joint (0 when not wrapped)
+  std::vector<std::int64_t> wrap;                            ///< k per joint (0 when not wrapped)
   double length = std::numeric_limits<double>::quiet_NaN();  ///< ∫ √(q'ᵀ g q') ds
   double energy = std::numeric_limits<double>::quiet_NaN();  ///< ½ ∫ q'ᵀ g q' ds, s in [0,1]
   /// max-norm of q(1; v0) − q1_target by shooting, from the polish; NaN when it did not run.

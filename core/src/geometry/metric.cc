@@ -48,7 +48,20 @@ Status ValidateFiniteVector(const VectorRef& v, int expected_size, const std::st
 }
 
 Status ValidateConfiguration(const Metric& metric, const VectorRef& q, const std::string& field) {
-  return ValidateFiniteVector(q, metric.dim(), field);
+  return ValidateCoordinates(q, metric.dim(), field);
+}
+
+Status ValidateCoordinates(const VectorRef& q, int expected_size, const std::string& field) {
+  GEODESIC_RETURN_IF_ERROR(ValidateFiniteVector(q, expected_size, field));
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    if (std::abs(q[i]) > kMaxCoordinate) {
+      return InvalidArgumentError(field + "[" + std::to_string(i) + "]",
+                                  "must be within ±1e15 (joint coordinates this solver accepts), "
+                                  "got " +
+                                      FormatDouble(q[i]));
+    }
+  }
+  return OkStatus();
 }
 
 double CholeskyRcond(const Eigen::LLT<MatrixXd>& llt) {

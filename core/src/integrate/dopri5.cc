@@ -37,6 +37,8 @@ constexpr double kBeta = 0.04;
 constexpr double kExpo1 = 0.2 - kBeta * 0.75;
 constexpr double kFacMin = 0.2;   // h_new >= 0.2 h
 constexpr double kFacMax = 10.0;  // h_new <= 10 h
+// Absolute floor on the step (at t = 0, where the relative floor is 0).
+constexpr double kTinyStep = 1e-300;
 // Shrink factor after the right-hand side could not be evaluated at a stage.
 constexpr double kRhsFailureShrink = 0.25;
 
@@ -180,7 +182,7 @@ Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& 
   dense.rhs_evaluations = &result.rhs_evaluations;
   double fac_old = 1e-4;
   bool last_rejected = false;
-  const double h_floor = 1e-14;  // relative to max(|t|, span)
+  const double h_floor = 1e-14;  // relative to |t|
 
   while (true) {
     if (options.stop != nullptr) {
@@ -198,7 +200,10 @@ Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& 
       result.status = Dopri5Status::kStepLimit;
       break;
     }
-    const double h_min = h_floor * std::max(std::abs(t), span);
+    // A step is too small only when t + h no longer resolves it (~45 ulp of t), not relative to
+    // the span: a long span (t_final = 1e12) must not forbid the steps its dynamics need (it
+    // stops at max_steps), and a singularity is approached until the step collapses at t.
+    const double h_min = std::max(h_floor * std::abs(t), kTinyStep);
     bool last = false;
     if (t + 1.01 * h >= t_final) {
       h = t_final - t;

@@ -77,6 +77,16 @@ StatusOr<ShootingSolver> ShootingSolver::Create(const Metric& metric, ShootingPr
   GeometryWorkspace ws;
   GEODESIC_RETURN_IF_ERROR(
       CheckPositiveDefinite(metric, problem.q0, "q0", &ws, settings.min_rcond));
+  // A start velocity so large that the speed or the acceleration overflows has no trustworthy
+  // geodesic in double precision: say so rather than integrate infinities.
+  const double speed_sq = MetricSpeedSquared(metric, problem.q0, problem.qd0, &ws);
+  VectorXd acc;
+  if (!std::isfinite(speed_sq) ||
+      !GeodesicAcceleration(metric, problem.q0, problem.qd0, &ws, &acc) || !acc.allFinite()) {
+    return InvalidArgumentError(
+        "qd0", "is too large: the squared metric speed qd0ᵀ g(q0) qd0 (" + FormatDouble(speed_sq) +
+                   ") and the geodesic acceleration at q0 must be finite in double precision");
+  }
   return ShootingSolver(metric, std::move(problem), settings);
 }
 
@@ -138,6 +148,17 @@ ShootingResult ShootingSolver::Run(const StopSignal* stop) const {
       result.t_reached = p.t_final;
       break;
     case Dopri5Status::kRhsFailed:
+      if (ode.failed_rcond() >= settings_.min_rcond) {
+        // g was fine there: the acceleration (quadratic in q̇) was not finite.
+        result.outcome = ShootingOutcome::kNumericalFailure;
+        result.message =
+            "the geodesic acceleration is not finite just after t = " + FormatDouble(r.t_reached) +
+            " near q = " + FormatPoint(ode.failed_q()) + " (rcond " +
+            FormatDouble(ode.failed_rcond()) +
+            ": g is regular there; the velocity is too large for double precision)" +
+            "; stopped at the last good state" + at;
+        break;
+      }
       result.outcome = ShootingOutcome::kSingularity;
       result.message =
           metric.Describe() + " becomes singular just after t = " + FormatDouble(r.t_reached) +

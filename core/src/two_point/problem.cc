@@ -29,7 +29,7 @@ Status ValidateVias(const TwoPointProblem& p, int n) {
       return InvalidArgumentError(field + ".node", "via nodes must be strictly increasing");
     }
     previous = via.node;
-    GEODESIC_RETURN_IF_ERROR(ValidateFiniteVector(via.q, n, field + ".q"));
+    GEODESIC_RETURN_IF_ERROR(ValidateCoordinates(via.q, n, field + ".q"));
     if (p.limits) GEODESIC_RETURN_IF_ERROR(p.limits->Contains(via.q, field + ".q"));
   }
   return OkStatus();
@@ -45,7 +45,7 @@ Status ValidateInitialGuess(const TwoPointProblem& p, int n) {
   }
   for (size_t k = 0; k < guess.size(); ++k) {
     const std::string field = Indexed("initial_guess", k) + ".q";
-    GEODESIC_RETURN_IF_ERROR(ValidateFiniteVector(guess[k], n, field));
+    GEODESIC_RETURN_IF_ERROR(ValidateCoordinates(guess[k], n, field));
     if (p.limits) GEODESIC_RETURN_IF_ERROR(p.limits->Contains(guess[k], field));
   }
   const double scale =
@@ -80,11 +80,14 @@ Status TimeScaling::Validate() const {
   if (has_duration == has_speed) {
     return InvalidArgumentError("time_scaling", "set exactly one of duration or metric_speed");
   }
-  if (has_duration && !(std::isfinite(duration) && duration > 0.0)) {
-    return InvalidArgumentError("time_scaling.duration", "must be finite and > 0");
+  // Outside these ranges the sampled velocities v0/duration over- or underflow.
+  if (has_duration && !(duration >= kMinDuration && duration <= kMaxDuration)) {
+    return InvalidArgumentError("time_scaling.duration",
+                                "must be in [1e-09, 1e+09] s, got " + FormatDouble(duration));
   }
-  if (has_speed && !(std::isfinite(metric_speed) && metric_speed > 0.0)) {
-    return InvalidArgumentError("time_scaling.metric_speed", "must be finite and > 0");
+  if (has_speed && !(metric_speed >= kMinMetricSpeed && metric_speed <= kMaxMetricSpeed)) {
+    return InvalidArgumentError("time_scaling.metric_speed",
+                                "must be in [1e-09, 1e+09], got " + FormatDouble(metric_speed));
   }
   return OkStatus();
 }
@@ -96,10 +99,11 @@ StatusOr<double> TimeScaling::DurationFor(double length) const {
                                    "the path has zero or unknown length; give a duration instead");
   }
   const double t = length / metric_speed;
-  if (!(std::isfinite(t) && t > 0.0)) {
-    return InvalidArgumentError(
-        "time_scaling.metric_speed",
-        "gives a duration of " + FormatDouble(t) + " s for length " + FormatDouble(length));
+  if (!(t >= kMinDuration && t <= kMaxDuration)) {
+    return FailedPreconditionError("time_scaling.metric_speed",
+                                   "gives a duration of " + FormatDouble(t) + " s for length " +
+                                       FormatDouble(length) +
+                                       ", outside [1e-09, 1e+09] s; give a duration instead");
   }
   return t;
 }

@@ -323,31 +323,40 @@ double DiscretizationError(const TargetSolve& c, const TwoPointResult& fine) {
 // Targets q1 + 2πk to try. Per periodic unbounded joint, the image with the smallest |Δ| comes
 // first; the image on the other side of the circle is tried as well when |Δ| > π/2 (there a
 // metric that favours the long way round can make it shorter). One joint is flipped at a time,
-// which keeps the number of solves at most n + 1.
-std::vector<std::vector<int>> WrapCandidates(const TwoPointProblem& p,
-                                             const TwoPointSettings& settings) {
+// which keeps the number of solves at most n + 1. The goal is reduced modulo 2π in floating
+// point first (std::remainder is exact) and the target is q0 + the reduced difference, so that
+// no integer arithmetic sees a huge angle and the target carries no cancellation error; k is
+// then an int64 (|q1 − q0| <= 2·kMaxCoordinate keeps it below 2^53, exact in a double).
+struct WrapCandidate {
+  std::vector<std::int64_t> k;
+  VectorXd target;
+};
+
+std::vector<WrapCandidate> WrapCandidates(const TwoPointProblem& p,
+                                          const TwoPointSettings& settings) {
   const int n = static_cast<int>(p.q0.size());
-  std::vector<int> base(static_cast<size_t>(n), 0);
-  std::vector<std::vector<int>> out;
+  WrapCandidate base{std::vector<std::int64_t>(static_cast<size_t>(n), 0), p.q1};
   const bool usable =
       settings.try_wraparound && p.limits.has_value() && p.vias.empty() && p.initial_guess.empty();
   std::vector<int> flippable;
+  const auto wrapped_target = [&](int i, double reduced, WrapCandidate* c) {
+    c->target[i] = p.q0[i] + reduced;
+    c->k[static_cast<size_t>(i)] = std::llround((c->target[i] - p.q1[i]) / kTwoPi);
+  };
   if (usable) {
     for (int i = 0; i < n; ++i) {
       if (!p.limits->IsPeriodic(i)) continue;
-      const double delta = p.q1[i] - p.q0[i];
-      const int k = static_cast<int>(-std::round(delta / kTwoPi));
-      base[static_cast<size_t>(i)] = k;
-      const double wrapped = delta + kTwoPi * k;
-      if (std::abs(wrapped) > 0.5 * std::numbers::pi) flippable.push_back(i);
+      const double reduced = std::remainder(p.q1[i] - p.q0[i], kTwoPi);  // in [-π, π]
+      if (reduced != p.q1[i] - p.q0[i]) wrapped_target(i, reduced, &base);
+      if (std::abs(reduced) > 0.5 * std::numbers::pi) flippable.push_back(i);
     }
   }
-  out.push_back(base);
+  std::vector<WrapCandidate> out{base};
   for (int i : flippable) {
-    std::vector<int> alt = base;
-    const double wrapped = p.q1[i] - p.q0[i] + kTwoPi * base[static_cast<size_t>(i)];
-    alt[static_cast<size_t>(i)] += wrapped > 0 ? -1 : 1;
-    out.push_back(alt);
+    WrapCandidate alt = base;
+    const double reduced = base.target[i] - p.q0[i];
+    wrapped_target(i, reduced > 0 ? reduced - kTwoPi : reduced + kTwoPi, &alt);
+    out.push_back(std::move(alt));
   }
   return out;
 }
@@ -417,16 +426,15 @@ StatusOr<TwoPointResult> TwoPointSolver::Solve(const SolveControl& control) cons
   // Solve every candidate target and keep the shortest converged one.
   GeometryWorkspace ws;
   std::optional<TwoPointResult> best;
-  for (const std::vector<int>& wrap : WrapCandidates(p, settings_)) {
-    VectorXd target = p.q1;
-    for (int i = 0; i < n; ++i) target[i] += kTwoPi * wrap[static_cast<size_t>(i)];
+  for (WrapCandidate& candidate : WrapCandidates(p, settings_)) {
+    const VectorXd& target = candidate.target;
     // A wrapped target must be checked like q1 was: the metric may differ at q1 + 2πk.
     if (target != p.q1 && !CheckPositiveDefinite(metric, target, "q1", &ws).ok()) continue;
     const bool best_converged = best && best->outcome == TwoPointOutcome::kConverged;
     if (best_converged && !MayBeShorter(solve, target, best->length)) continue;
     TwoPointResult r = SolveTarget(solve, target);
     r.q1_target = target;
-    r.wrap = wrap;
+    r.wrap = std::move(candidate.k);
     const bool better = !best || (r.outcome == TwoPointOutcome::kConverged &&
                                   (!best_converged || r.length < best->length));
     const bool stop = IsStop(r.outcome);
