@@ -26,10 +26,11 @@ EXIT_USAGE, EXIT_SERVER, EXIT_UNREACHABLE, EXIT_NOT_CONVERGED = 2, 3, 4, 5
 
 
 class Server:
-    def __init__(self):
+    def __init__(self, *extra):
         # The log goes to a file, not a pipe: a pipe nobody drains would block a chatty server.
         self.log_file = tempfile.NamedTemporaryFile(prefix="geodesic_server_", suffix=".log")
-        self.proc = subprocess.Popen([SERVER, "--listen", "127.0.0.1:0", "--log-level", "info"],
+        self.proc = subprocess.Popen([SERVER, "--listen", "127.0.0.1:0", "--log-level", "info",
+                                      *extra],
                                      stdout=self.log_file, stderr=subprocess.STDOUT)
         deadline = time.time() + 30
         self.port = None
@@ -371,6 +372,76 @@ class LoadBalancing(unittest.TestCase):
         r = run("health", "--server", "127.0.0.1:1,nonsense")
         self.assertEqual(r.returncode, EXIT_USAGE)
         self.assertIn("entry 1 ('nonsense') is not host:port", r.stderr)
+
+
+def make_certs(directory):
+    """A throwaway CA and a server certificate for 127.0.0.1/localhost, made with openssl."""
+    key = ["-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"]
+    def ossl(*args):
+        subprocess.run(["openssl", *args], cwd=directory, check=True, capture_output=True)
+    ossl("req", "-x509", *key, "-keyout", "ca.key", "-out", "ca.crt", "-days", "2",
+         "-subj", "/CN=cli-test-ca")
+    ossl("req", *key, "-keyout", "server.key", "-out", "server.csr", "-subj", "/CN=localhost")
+    with open(os.path.join(directory, "server.ext"), "w") as f:
+        f.write("subjectAltName=IP:127.0.0.1,DNS:localhost\n")
+    ossl("x509", "-req", "-in", "server.csr", "-CA", "ca.crt", "-CAkey", "ca.key",
+         "-CAcreateserial", "-days", "2", "-out", "server.crt", "-extfile", "server.ext")
+
+
+class TlsAndToken(unittest.TestCase):
+    """The CLI against a TLS server that needs a bearer token."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory(prefix="geodesic-cli-tls-")
+        d = cls.dir.name
+        make_certs(d)
+        cls.token_file = os.path.join(d, "token")
+        with open(cls.token_file, "w") as f:
+            f.write("cli-token-42\n")
+        cls.ca = os.path.join(d, "ca.crt")
+        cls.server = Server("--tls-cert", os.path.join(d, "server.crt"),
+                            "--tls-key", os.path.join(d, "server.key"),
+                            "--auth-token-file", cls.token_file)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.stop()
+        cls.dir.cleanup()
+
+    def run_cli(self, *args, token=None, deadline="10"):
+        env = dict(os.environ)
+        env.pop("GEODESIC_TOKEN", None)
+        if token is not None:
+            env["GEODESIC_TOKEN"] = token
+        return subprocess.run([CLI, *args, "--server", self.server.address, "--deadline", deadline],
+                              capture_output=True, text=True, timeout=60, env=env)
+
+    def test_tls_with_token_from_the_environment(self):
+        r = self.run_cli("shoot", "--example", "a", "--format", "csv", "--tls-ca", self.ca,
+                         token="cli-token-42")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(len(r.stdout.strip().splitlines()), 102)
+
+    def test_token_file(self):
+        r = self.run_cli("solve", "--example", "a", "--nodes", "16", "--tls-ca", self.ca,
+                         "--token-file", self.token_file)
+        self.assertEqual(r.returncode, 0, r.stderr)
+
+    def test_missing_or_wrong_token_is_unauthenticated(self):
+        for token in (None, "wrong"):
+            with self.subTest(token=token):
+                r = self.run_cli("shoot", "--example", "a", "--tls-ca", self.ca, token=token)
+                self.assertEqual(r.returncode, EXIT_SERVER, r.stderr)
+                self.assertIn("UNAUTHENTICATED", r.stderr)
+
+    def test_health_needs_no_token(self):
+        r = self.run_cli("health", "--tls-ca", self.ca)
+        self.assertEqual(r.returncode, 0, r.stderr)
+
+    def test_plaintext_cli_is_refused(self):
+        r = self.run_cli("health", token="cli-token-42", deadline="2")
+        self.assertEqual(r.returncode, EXIT_UNREACHABLE, r.stderr)
 
 
 if __name__ == "__main__":

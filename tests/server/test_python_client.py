@@ -17,6 +17,7 @@ import re
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import unittest
@@ -41,10 +42,10 @@ def load_stubs(stubs_dir):
 class Server:
     """A geodesic_server process on 127.0.0.1:<free port>, JSON logs collected."""
 
-    def __init__(self, binary):
+    def __init__(self, binary, *extra):
         self.proc = subprocess.Popen(
             [binary, "--listen", "127.0.0.1:0", "--log-format", "json",
-             "--shutdown-grace-seconds", "5"],
+             "--shutdown-grace-seconds", "5", *extra],
             stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
         self.lines = []
         self.port = None
@@ -217,6 +218,72 @@ class PythonClientTest(unittest.TestCase):
         for event in requests:
             for key in ("rpc", "peer", "code", "duration_ms"):
                 self.assertIn(key, event)
+
+
+class PythonTlsTokenTest(unittest.TestCase):
+    """A Python planner against a TLS server that needs a bearer token: a CA and a server
+    certificate made with openssl for this run; the token in the call metadata."""
+
+    TOKEN = "python-token-7"
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory(prefix="geodesic-py-tls-")
+        d = cls.dir.name
+        key = ["-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"]
+        def ossl(*args):
+            subprocess.run(["openssl", *args], cwd=d, check=True, capture_output=True)
+        ossl("req", "-x509", *key, "-keyout", "ca.key", "-out", "ca.crt", "-days", "2",
+             "-subj", "/CN=py-test-ca")
+        ossl("req", *key, "-keyout", "server.key", "-out", "server.csr", "-subj", "/CN=localhost")
+        with open(os.path.join(d, "server.ext"), "w") as f:
+            f.write("subjectAltName=IP:127.0.0.1,DNS:localhost\n")
+        ossl("x509", "-req", "-in", "server.csr", "-CA", "ca.crt", "-CAkey", "ca.key",
+             "-CAcreateserial", "-days", "2", "-out", "server.crt", "-extfile", "server.ext")
+        with open(os.path.join(d, "token"), "w") as f:
+            f.write(cls.TOKEN)
+        cls.server = Server(ARGS.server, "--tls-cert", os.path.join(d, "server.crt"),
+                            "--tls-key", os.path.join(d, "server.key"),
+                            "--auth-token-file", os.path.join(d, "token"))
+        with open(os.path.join(d, "ca.crt"), "rb") as f:
+            credentials = grpc.ssl_channel_credentials(root_certificates=f.read())
+        cls.channel = grpc.secure_channel(cls.server.target, credentials)
+        cls.stub = pb_grpc.GeodesicServiceStub(cls.channel)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.channel.close()
+        cls.server.proc.send_signal(signal.SIGTERM)
+        cls.server.proc.wait(timeout=20)
+        cls.dir.cleanup()
+
+    def shoot(self, metadata=None, stub=None):
+        return list((stub or self.stub).Shoot(paper_2r(pb.METRIC_KIND_KINETIC),
+                                              metadata=metadata, timeout=20))
+
+    def test_token_over_tls(self):
+        messages = self.shoot([("authorization", "Bearer " + self.TOKEN)])
+        self.assertEqual(messages[-1].summary.outcome, pb.SHOOT_OUTCOME_COMPLETED)
+        self.assertEqual(messages[-1].summary.sample_count, 101)
+
+    def test_missing_or_wrong_token_is_unauthenticated(self):
+        for metadata in (None, [("authorization", "Bearer nope")]):
+            with self.assertRaises(grpc.RpcError) as caught:
+                self.shoot(metadata)
+            self.assertEqual(caught.exception.code(), grpc.StatusCode.UNAUTHENTICATED)
+            self.assertIn("authorization: Bearer", caught.exception.details())
+
+    def test_health_is_open(self):
+        health = health_pb2_grpc.HealthStub(self.channel)
+        response = health.Check(health_pb2.HealthCheckRequest(service=""), timeout=5)
+        self.assertEqual(response.status, health_pb2.HealthCheckResponse.SERVING)
+
+    def test_plaintext_client_is_refused(self):
+        with grpc.insecure_channel(self.server.target) as plaintext:
+            with self.assertRaises(grpc.RpcError) as caught:
+                self.shoot([("authorization", "Bearer " + self.TOKEN)],
+                           pb_grpc.GeodesicServiceStub(plaintext))
+            self.assertEqual(caught.exception.code(), grpc.StatusCode.UNAVAILABLE)
 
 
 def main():
