@@ -20,6 +20,11 @@ option(GEODESIC_BUILD_SERVICE "Build proto/, server/ and client/ (needs gRPC)" O
 option(GEODESIC_BUILD_TESTS "Build tests/" ON)
 option(GEODESIC_BUILD_BENCHMARKS "Build Google Benchmark targets under tests/bench" ON)
 option(GEODESIC_WERROR "Treat warnings as errors" OFF)
+option(GEODESIC_BUILD_FUZZERS "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
+if(GEODESIC_BUILD_FUZZERS)
+  # Coverage for libFuzzer in every translation unit; the fuzz targets link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Warnings for our own targets only (generated protobuf code gets none of this).
 add_library(geodesic_warnings INTERFACE)
@@ -31,7 +36,7 @@ if(GEODESIC_WERROR)
   target_compile_options(geodesic_warnings INTERFACE -Werror)
 endif()
 
-if(NOT GEODESIC_SANITIZE STREQUAL "")
+if(NOT GEODESIC_SANITIZE STREQUAL "" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12's sanitizer instrumentation makes -Wmaybe-uninitialized fire inside libstdc++'s
   # std::regex/std::function (false positives; GCC documents that -fsanitize can add warnings).
   target_compile_options(geodesic_warnings INTERFACE -Wno-maybe-uninitialized)

@@ -16,6 +16,8 @@ packages=(
   # KDL: an independent kinematics/dynamics implementation for the SpatialArm tests and bench
   liborocos-kdl-dev libkdl-parser-dev
   python3-grpcio python3-protobuf python3-scipy python3-numpy python3-yaml
+  # fuzzing (.ci/fuzz.sh): clang's libFuzzer and sanitizer runtimes; openssl for the TLS tests
+  clang-14 libclang-rt-14-dev openssl
 )
 if [[ "${GEODESIC_WITH_CONTAINER_TOOLS:-0}" == 1 ]]; then
   packages+=(podman buildah runc debootstrap uidmap netavark aardvark-dns iptables
