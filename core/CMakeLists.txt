@@ -10,6 +10,7 @@
 #                      limits and the metrics they induce
 #   src/two_point/     the two-point solver: problem, discrete energy, Newton and Ipopt back ends,
 #                      polish, sampling
+#   src/timing/        time-optimal path parameterization (TOPP-RA) under joint limits
 #   robots/            the built-in arms' URDFs with their provenance (SOURCES.md)
 # Internal headers live beside their sources and are included as "two_point/energy.h"; tests reach
 # them through the geodesic_core_internal target, never through relative paths.
