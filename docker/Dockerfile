@@ -10,24 +10,29 @@
 # debian:bookworm-slim from a registry, or a local base such as localhost/bookworm-base made by
 # `debootstrap --variant=minbase bookworm` where no registry is reachable.
 ARG BASE_IMAGE=debian:bookworm-slim
-# Where the binaries come from: "compile" (the build stage below, the release image) or
-# "prebuilt" (binaries built on a Debian 12 host, staged by `build-image.sh --prebuilt DIR` into
-# .image-prebuilt/: CI tests the runtime image with the binaries it has just tested, instead of
-# compiling everything a second time).
-ARG BINARIES=compile
-
 # ---------------------------------------------------------------------------------------------
-FROM ${BASE_IMAGE} AS compile
+# The binaries, in /out: bin/geodesic_server, bin/geodesic, runtime-packages.txt.
+# BINARIES=compile (the default, the release image) compiles them here. BINARIES=prebuilt takes
+# binaries built on a Debian 12 host, staged by `build-image.sh --prebuilt SERVER CLI` into
+# .image-prebuilt/: CI tests the runtime image with the binaries it has just tested instead of
+# compiling everything a second time. (One stage with a switch, not `FROM ${BINARIES}`: buildah
+# 1.28 does not build a stage that is only named through a build argument.)
+FROM ${BASE_IMAGE} AS build
+ARG BINARIES=compile
 ARG DEBIAN_FRONTEND=noninteractive
 # Only what compiling the server and the CLI needs (no tests, no benchmarks).
-RUN apt-get -o Acquire::Languages=none update \
- && apt-get install -y --no-install-recommends \
-      g++ cmake ninja-build pkg-config ccache \
-      libeigen3-dev coinor-libipopt-dev libblas-dev liblapack-dev \
-      libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc grpc-proto \
-      liburdfdom-dev \
-      libspdlog-dev libfmt-dev libcli11-dev \
- && rm -rf /var/lib/apt/lists/*
+RUN case "${BINARIES}" in compile|prebuilt) ;; \
+      *) echo "BINARIES must be compile or prebuilt, not '${BINARIES}'" >&2; exit 1 ;; esac \
+ && if [ "${BINARIES}" = compile ]; then \
+      apt-get -o Acquire::Languages=none update \
+      && apt-get install -y --no-install-recommends \
+           g++ cmake ninja-build pkg-config ccache \
+           libeigen3-dev coinor-libipopt-dev libblas-dev liblapack-dev \
+           libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc grpc-proto \
+           liburdfdom-dev \
+           libspdlog-dev libfmt-dev libcli11-dev \
+      && rm -rf /var/lib/apt/lists/*; \
+    fi
 
 COPY . /src
 ARG BUILD_JOBS=2
@@ -35,28 +40,27 @@ ENV CCACHE_DIR=/root/.cache/ccache
 # The ccache cache mount survives between builds on one machine, so a source change recompiles
 # only what it touches.
 RUN --mount=type=cache,target=/root/.cache/ccache \
-    cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
-      -DGEODESIC_BUILD_TESTS=OFF -DGEODESIC_BUILD_BENCHMARKS=OFF \
- && ninja -C /build -j"${BUILD_JOBS}" geodesic_server geodesic_cli \
- && mkdir -p /out/bin \
- && install -s -m 0755 "$(find /build -type f -name geodesic_server -perm -u+x | head -n1)" \
-      /out/bin/geodesic_server \
- && install -s -m 0755 "$(find /build -type f -name geodesic -perm -u+x | head -n1)" \
-      /out/bin/geodesic \
- && /src/docker/runtime-packages.sh /out/bin/* > /out/runtime-packages.txt \
+    if [ "${BINARIES}" = prebuilt ]; then \
+      test -x /src/.image-prebuilt/bin/geodesic_server && test -x /src/.image-prebuilt/bin/geodesic \
+      && test -s /src/.image-prebuilt/runtime-packages.txt \
+      && cp -a /src/.image-prebuilt /out; \
+    else \
+      cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+        -DGEODESIC_BUILD_TESTS=OFF -DGEODESIC_BUILD_BENCHMARKS=OFF \
+      && ninja -C /build -j"${BUILD_JOBS}" geodesic_server geodesic_cli \
+      && mkdir -p /out/bin \
+      && install -s -m 0755 "$(find /build -type f -name geodesic_server -perm -u+x | head -n1)" \
+           /out/bin/geodesic_server \
+      && install -s -m 0755 "$(find /build -type f -name geodesic -perm -u+x | head -n1)" \
+           /out/bin/geodesic \
+      && /src/docker/runtime-packages.sh /out/bin/* > /out/runtime-packages.txt; \
+    fi \
  && echo "runtime packages:" $(cat /out/runtime-packages.txt)
-
-# ---------------------------------------------------------------------------------------------
-# The same /out layout from the host: bin/geodesic_server, bin/geodesic, runtime-packages.txt.
-FROM ${BASE_IMAGE} AS prebuilt
-COPY .image-prebuilt/ /out/
-
-FROM ${BINARIES} AS binaries
 
 # ---------------------------------------------------------------------------------------------
 FROM ${BASE_IMAGE} AS runtime
 ARG DEBIAN_FRONTEND=noninteractive
-COPY --from=binaries /out/runtime-packages.txt /tmp/runtime-packages.txt
+COPY --from=build /out/runtime-packages.txt /tmp/runtime-packages.txt
 # Exactly the packages owning the binaries' shared libraries; no docs or man pages (copyright
 # files stay).
 RUN printf '%s\n' 'path-exclude=/usr/share/doc/*' 'path-include=/usr/share/doc/*/copyright' \
@@ -71,7 +75,7 @@ RUN printf '%s\n' 'path-exclude=/usr/share/doc/*' 'path-include=/usr/share/doc/*
  && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
       --shell /usr/sbin/nologin geodesic
 
-COPY --from=binaries /out/bin/ /usr/local/bin/
+COPY --from=build /out/bin/ /usr/local/bin/
 # The built-in real arms' URDFs (compiled into the server too) with their provenance and
 # licence notes, for clients that want to send or inspect them.
 COPY core/robots/ /usr/share/geodesic/robots/

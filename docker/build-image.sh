@@ -200,7 +200,7 @@ ensure_base() {
   fi
 }
 
-# Stages prebuilt binaries where the Dockerfile's "prebuilt" stage expects them.
+# Stages prebuilt binaries where the Dockerfile's build stage takes them with BINARIES=prebuilt.
 stage_prebuilt() {
   local stage=$repo_root/.image-prebuilt
   rm -rf "$stage"

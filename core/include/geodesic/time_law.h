@@ -34,6 +34,10 @@ struct TimeScaling {
   double metric_speed = 0.0;  ///< > 0; the duration is length / metric_speed; or
   std::optional<TimeOptimalSpec> time_optimal;
 
+  /// Accepted ranges (beyond them the velocities v0/duration over- or underflow).
+  static constexpr double kMinDuration = 1e-9, kMaxDuration = 1e9;
+  static constexpr double kMinMetricSpeed = 1e-9, kMaxMetricSpeed = 1e9;
+
   static TimeScaling Duration(double seconds) { return {seconds, 0.0, std::nullopt}; }
   static TimeScaling MetricSpeed(double speed) { return {0.0, speed, std::nullopt}; }
   static TimeScaling TimeOptimal(TimeOptimalSpec spec) { return {0.0, 0.0, std::move(spec)}; }
@@ -43,7 +47,8 @@ struct TimeScaling {
   /// checked by ResolveLimits, which knows the robot.
   Status Validate() const;
   /// The duration of a path of this length for the duration and metric-speed laws. Errors name
-  /// time_scaling.metric_speed when the length is not finite and > 0 or the duration overflows.
+  /// time_scaling.metric_speed when the length is not finite and > 0 or the duration falls
+  /// outside [kMinDuration, kMaxDuration] (FAILED_PRECONDITION).
   StatusOr<double> DurationFor(double length) const;
 };
 

@@ -9,6 +9,7 @@
 // SolveTwoPointRequest names them: "q1[0]", "nodes", "limits.lower[2]", "vias[1].node",
 // "initial_guess[3].q[0]", "options.tolerance", "time_scaling.duration", "sampling.count".
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -124,7 +125,7 @@ struct TwoPointResult {
   int iterations = 0;           ///< Newton plus Ipopt iterations
   std::vector<VectorXd> nodes;  ///< q_0 .. q_N of the discrete solution (after polish: resampled)
   VectorXd q1_target;           ///< the target actually reached (q1 + 2πk after wrap-around)
-  std::vector<int> wrap;        ///< k per joint (0 when not wrapped)
+  std::vector<std::int64_t> wrap;                            ///< k per joint (0 when not wrapped)
   double length = std::numeric_limits<double>::quiet_NaN();  ///< ∫ √(q'ᵀ g q') ds
   double energy = std::numeric_limits<double>::quiet_NaN();  ///< ½ ∫ q'ᵀ g q' ds, s in [0,1]
   /// max-norm of q(1; v0) − q1_target by shooting, from the polish; NaN when it did not run.

@@ -115,11 +115,15 @@ Status TimeScaling::Validate() const {
     return InvalidArgumentError("time_scaling",
                                 "set exactly one of duration, metric_speed or time_optimal");
   }
-  if (duration != 0.0 && !(std::isfinite(duration) && duration > 0.0)) {
-    return InvalidArgumentError("time_scaling.duration", "must be finite and > 0");
+  // Outside these ranges the sampled velocities v0/duration over- or underflow.
+  if (duration != 0.0 && !(duration >= kMinDuration && duration <= kMaxDuration)) {
+    return InvalidArgumentError("time_scaling.duration",
+                                "must be in [1e-09, 1e+09] s, got " + FormatDouble(duration));
   }
-  if (metric_speed != 0.0 && !(std::isfinite(metric_speed) && metric_speed > 0.0)) {
-    return InvalidArgumentError("time_scaling.metric_speed", "must be finite and > 0");
+  if (metric_speed != 0.0 &&
+      !(metric_speed >= kMinMetricSpeed && metric_speed <= kMaxMetricSpeed)) {
+    return InvalidArgumentError("time_scaling.metric_speed",
+                                "must be in [1e-09, 1e+09], got " + FormatDouble(metric_speed));
   }
   if (time_optimal) {
     GEODESIC_RETURN_IF_ERROR(time_optimal->options.Validate().WithFieldPrefix("time_scaling"));
@@ -134,10 +138,11 @@ StatusOr<double> TimeScaling::DurationFor(double length) const {
                                    "the path has zero or unknown length; give a duration instead");
   }
   const double t = length / metric_speed;
-  if (!(std::isfinite(t) && t > 0.0)) {
-    return InvalidArgumentError(
-        "time_scaling.metric_speed",
-        "gives a duration of " + FormatDouble(t) + " s for length " + FormatDouble(length));
+  if (!(t >= kMinDuration && t <= kMaxDuration)) {
+    return FailedPreconditionError("time_scaling.metric_speed",
+                                   "gives a duration of " + FormatDouble(t) + " s for length " +
+                                       FormatDouble(length) +
+                                       ", outside [1e-09, 1e+09] s; give a duration instead");
   }
   return t;
 }

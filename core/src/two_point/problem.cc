@@ -29,7 +29,7 @@ Status ValidateVias(const TwoPointProblem& p, int n) {
       return InvalidArgumentError(field + ".node", "via nodes must be strictly increasing");
     }
     previous = via.node;
-    GEODESIC_RETURN_IF_ERROR(ValidateFiniteVector(via.q, n, field + ".q"));
+    GEODESIC_RETURN_IF_ERROR(ValidateCoordinates(via.q, n, field + ".q"));
     if (p.limits) GEODESIC_RETURN_IF_ERROR(p.limits->Contains(via.q, field + ".q"));
   }
   return OkStatus();
@@ -45,7 +45,7 @@ Status ValidateInitialGuess(const TwoPointProblem& p, int n) {
   }
   for (size_t k = 0; k < guess.size(); ++k) {
     const std::string field = Indexed("initial_guess", k) + ".q";
-    GEODESIC_RETURN_IF_ERROR(ValidateFiniteVector(guess[k], n, field));
+    GEODESIC_RETURN_IF_ERROR(ValidateCoordinates(guess[k], n, field));
     if (p.limits) GEODESIC_RETURN_IF_ERROR(p.limits->Contains(guess[k], field));
   }
   const double scale =
