@@ -41,6 +41,12 @@ if(NOT GEODESIC_SANITIZE STREQUAL "" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # std::regex/std::function (false positives; GCC documents that -fsanitize can add warnings).
   target_compile_options(geodesic_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
+if(NOT GEODESIC_SANITIZE STREQUAL "")
+  # Sanitizer builds check invariants too: assert(), Eigen's bounds checks and GEODESIC_DCHECK
+  # are on (-UNDEBUG after the build type's -DNDEBUG). Line tables are enough for the reports'
+  # stack traces (-g1: a third of the compile time of full debug information).
+  add_compile_options(-UNDEBUG -g1)
+endif()
 if(GEODESIC_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)

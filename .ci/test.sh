@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command (README: "Run the tests"). Installs what it needs, then builds and runs:
-#   1. the full test suite (warnings as errors), including the container image test;
+#   1. the full test suite (warnings as errors), including the container image test, and
+#      clang-tidy on the sources the last commit changed (.ci/tidy.sh);
 #   2. the test suite again under ASan+UBSan (all but the image test);
 #   3. the server tests under TSan.
 # Set GEODESIC_TEST_QUICK=1 to run step 1 only.
@@ -19,6 +20,8 @@ configure_and_build() {  # dir, extra cmake args...
 
 step "build (RelWithDebInfo)"
 configure_and_build build
+step "clang-tidy (the sources the last commit changed)"
+bash .ci/tidy.sh build
 step "tests"
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 900
 
