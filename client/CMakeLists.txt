@@ -40,7 +40,8 @@ add_executable(geodesic_cli
   cmd_solve.cc
   proto_output.cc
   repeat.cc
-  rpc_error.cc)
+  rpc_error.cc
+  time_law_flags.cc)
 set_target_properties(geodesic_cli PROPERTIES OUTPUT_NAME geodesic)
 target_link_libraries(geodesic_cli PRIVATE geodesic_cli_format geodesic_proto geodesic_rpc_support
                       geodesic_cli_health_proto CLI11::CLI11 gRPC::grpc++ geodesic_warnings)

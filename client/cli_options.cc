@@ -18,7 +18,7 @@ std::chrono::system_clock::time_point ConnectionOptions::Deadline() const {
              std::chrono::duration<double>(deadline_s));
 }
 
-void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, bool with_format,
+void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, Formats formats,
                           bool with_repeat) {
   app->add_option("--server", options->server,
                   "Server target: host:port; a comma-separated list host:port,host:port,... "
@@ -55,17 +55,25 @@ void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, bool with_f
                   "mounted secret; --token wins")
       ->envname("GEODESIC_TOKEN_FILE")
       ->check(CLI::ExistingFile);
-  if (with_format) {
+  if (formats != Formats::kNone) {
+    const bool trajectory = formats == Formats::kTrajectory;
+    std::vector<std::string> names = {"table", "csv", "json"};
+    if (trajectory) names.emplace_back("joint-trajectory");
     app->add_option_function<std::string>(
            "--format",
            [options](const std::string& name) {
-             options->format = name == "csv"    ? OutputFormat::kCsv
-                               : name == "json" ? OutputFormat::kJson
-                                                : OutputFormat::kTable;
+             options->format = name == "csv"                ? OutputFormat::kCsv
+                               : name == "json"             ? OutputFormat::kJson
+                               : name == "joint-trajectory" ? OutputFormat::kJointTrajectory
+                                                            : OutputFormat::kTable;
            },
-           "Output on stdout: table (for people), csv (header row, then one row per sample / "
-           "entry), json (protobuf canonical JSON, one message per line)")
-        ->check(CLI::IsMember({"table", "csv", "json"}))
+           std::string("Output on stdout: table (for people), csv (header row, then one row per "
+                       "sample / entry), json (protobuf canonical JSON, one message per line)") +
+               (trajectory ? ", joint-trajectory (JSON shaped like ROS's "
+                             "trajectory_msgs/JointTrajectory: joint_names, points with "
+                             "positions, velocities, accelerations, time_from_start)"
+                           : ""))
+        ->check(CLI::IsMember(names))
         ->default_str("table");
   }
   if (with_repeat) {

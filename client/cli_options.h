@@ -16,7 +16,11 @@
 
 namespace geodesic::cli {
 
-enum class OutputFormat { kTable, kCsv, kJson };
+enum class OutputFormat { kTable, kCsv, kJson, kJointTrajectory };
+
+/// Which --format values a subcommand offers: none, table/csv/json, or those plus
+/// joint-trajectory (the trajectory commands).
+enum class Formats { kNone, kBasic, kTrajectory };
 
 /// --server, --deadline, --format, --repeat.
 struct ConnectionOptions {
@@ -41,7 +45,7 @@ struct ConnectionOptions {
 
 /// Adds --server, --deadline, the TLS flags and --token (and --format, --repeat when asked) to a
 /// subcommand.
-void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, bool with_format,
+void AddConnectionOptions(CLI::App* app, ConnectionOptions* options, Formats formats,
                           bool with_repeat);
 
 /// --example, --robot | --lengths/--masses | --urdf/--ee-link/--base-link,

@@ -47,6 +47,7 @@ RequestResult HealthOnce(const HealthFlags& f, Health::Stub& stub, bool quiet) {
       std::cout << "service,status,peer\n\"" << f.service << "\"," << name << ',' << result.peer
                 << '\n';
       break;
+    case OutputFormat::kJointTrajectory:  // not offered here (Formats::kBasic)
     case OutputFormat::kTable:
       std::cout << (f.service.empty() ? "server" : f.service) << ": " << name << " (" << result.peer
                 << ")\n";
@@ -64,7 +65,7 @@ void AddHealthCommand(CLI::App* parent, CommandAction* run) {
       "health",
       "Standard gRPC health check (grpc.health.v1.Health/Check). Exit 0 when SERVING, 3 when "
       "NOT_SERVING or the service is unknown, 4 when unreachable");
-  AddConnectionOptions(app, &flags->connection, true, true);
+  AddConnectionOptions(app, &flags->connection, Formats::kBasic, true);
   app->add_option("--service", flags->service,
                   "Service to check: empty = the whole server, or geodesic.v1.GeodesicService")
       ->capture_default_str();

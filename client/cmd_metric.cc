@@ -89,6 +89,7 @@ RequestResult MetricOnce(const MetricFlags& f, const v1::EvaluateMetricRequest& 
       out << "end_effector,1,,," << FormatNumber(r.end_effector().y(), 17) << '\n';
       out << "end_effector,2,,," << FormatNumber(r.end_effector().z(), 17) << '\n';
       break;
+    case OutputFormat::kJointTrajectory:  // not offered here (Formats::kBasic)
     case OutputFormat::kTable: {
       std::vector<double> q(request.q().begin(), request.q().end());
       WriteSummary(
@@ -147,7 +148,7 @@ void AddMetricCommand(CLI::App* parent, CommandAction* run) {
       "metric",
       "Evaluate the metric g(q), its inverse and the Christoffel symbols Γ^i_jk at one "
       "configuration. Example: geodesic metric --example c");
-  AddConnectionOptions(app, &flags->connection, true, true);
+  AddConnectionOptions(app, &flags->connection, Formats::kBasic, true);
   AddModelOptions(app, &flags->model);
   app->add_option("--q", flags->q,
                   "Configuration, rad (deg with --degrees), comma-separated; with --example the "

@@ -71,6 +71,7 @@ RequestResult RobotsOnce(const ConnectionOptions& connection, v1::GeodesicServic
         }
       }
       break;
+    case OutputFormat::kJointTrajectory:  // not offered here (Formats::kBasic)
     case OutputFormat::kTable:
       for (const v1::RobotInfo& robot : r.robots()) {
         SummaryLines lines = {{"name", robot.name()},
@@ -107,7 +108,7 @@ void AddRobotsCommand(CLI::App* parent, CommandAction* run) {
   auto connection = std::make_shared<ConnectionOptions>();
   CLI::App* app = parent->add_subcommand(
       "robots", "List the server's built-in robots and their parameters (names for --robot)");
-  AddConnectionOptions(app, connection.get(), true, true);
+  AddConnectionOptions(app, connection.get(), Formats::kBasic, true);
   app->callback([connection, run]() {
     *run = [connection]() {
       int exit_code = kExitOk;

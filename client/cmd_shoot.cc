@@ -11,6 +11,7 @@
 #include "proto_output.h"
 #include "rpc_error.h"
 #include "svg_plot.h"
+#include "time_law_flags.h"
 
 namespace geodesic::cli {
 namespace {
@@ -29,6 +30,7 @@ struct ShootFlags {
   int rows = 11;
   std::string plot;
   bool print_request = false;
+  TimeOptimalFlags time_optimal;
   CLI::App* app = nullptr;
 };
 
@@ -39,7 +41,12 @@ SummaryLines Summary(const v1::ShootSummary& s, const Trajectory& trajectory,
   SummaryLines lines = {{"query", query}, {"outcome", OutcomeName(s.outcome())}};
   if (!s.message().empty()) lines.push_back({"message", s.message()});
   lines.push_back({"time reached", FormatNumber(s.t_reached(), 10) + " s"});
-  if (!trajectory.points.empty()) {
+  const bool retimed = !s.time_law().law().empty();
+  if (retimed) {
+    // The samples follow the time law, not the geodesic's own time: no constant speed to show.
+    for (auto& line : TimeLawLines(s.time_law(), trajectory)) lines.push_back(std::move(line));
+    lines.push_back({"duration", FormatNumber(s.time_law().duration(), 10) + " s (retimed)"});
+  } else if (!trajectory.points.empty()) {
     // A geodesic keeps its metric speed; its drift measures the integration error.
     const double v0 = trajectory.points.front().speed;
     double drift = 0.0;
@@ -97,13 +104,22 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
   if (quiet) return result;
 
   const std::string query = DescribeQuery(request.robot(), request.metric());
+  SetTimeLawLimits(summary.time_law(), &trajectory);
   if (f.connection.format == OutputFormat::kCsv) {
     WriteTrajectoryCsv(trajectory, std::cout);
+  } else if (f.connection.format == OutputFormat::kJointTrajectory) {
+    WriteJointTrajectoryJson(trajectory, std::cout);
   } else if (f.connection.format == OutputFormat::kTable) {
     std::cout << "Initial-value geodesic (shoot)\n";
     WriteSummary(Summary(summary, trajectory, query, result.peer, client_s), std::cout);
     std::cout << '\n';
+    WriteActiveConstraints(summary.time_law(), trajectory, std::cout);
     WriteTrajectoryTable(trajectory, f.rows, std::cout);
+  }
+  if (TimeLawFailed(summary.time_law())) {
+    std::cerr << "warning: no trajectory within the limits: " << summary.time_law().message()
+              << '\n';
+    result.exit_code = kExitNotConverged;
   }
   if (!completed) {
     std::cerr << "warning: integration did not complete: " << OutcomeName(summary.outcome())
@@ -152,6 +168,14 @@ int RunShoot(const ShootFlags& f) {
   if (app.count("--max-steps")) request.set_max_steps(f.max_steps);
   request.set_batch_size(f.batch_size);
   request.set_include_baseline(!f.plot.empty());
+  std::optional<v1::TimeOptimal> time_optimal;
+  if (!BuildTimeOptimal(f.time_optimal, f.model, app, &time_optimal, &error)) {
+    std::cerr << "error: " << error << "\nRun with --help for usage.\n";
+    return kExitUsage;
+  }
+  if (time_optimal) {
+    *request.mutable_time_scaling()->mutable_time_optimal() = std::move(*time_optimal);
+  }
 
   if (f.print_request) {
     std::cout << ToJsonLine(request) << '\n';
@@ -173,7 +197,7 @@ void AddShootCommand(CLI::App* parent, CommandAction* run) {
       "Initial-value geodesic: integrate q'' = -Gamma(q)(q', q') from (q0, qd0) over "
       "[0, t-final] and stream the samples. Example: geodesic shoot --example a --plot fig.svg");
   flags->app = app;
-  AddConnectionOptions(app, &flags->connection, true, true);
+  AddConnectionOptions(app, &flags->connection, Formats::kTrajectory, true);
   AddModelOptions(app, &flags->model);
   app->add_option("--q0", flags->q0,
                   "Start configuration, rad (deg with --degrees), comma-separated, one entry per "
@@ -183,6 +207,7 @@ void AddShootCommand(CLI::App* parent, CommandAction* run) {
   app->add_option("--t-final", flags->t_final, "End of the time span [0, T], seconds, > 0")
       ->capture_default_str();
   flags->sampling.Add(app);
+  AddTimeOptimalFlags(app, &flags->time_optimal);
   app->add_option("--rtol", flags->rtol, "Integrator relative tolerance per step, in (0, 1)")
       ->capture_default_str();
   app->add_option("--atol", flags->atol, "Integrator absolute tolerance per step, > 0")

@@ -12,6 +12,7 @@
 #include "proto_output.h"
 #include "rpc_error.h"
 #include "svg_plot.h"
+#include "time_law_flags.h"
 #include "vector_parse.h"
 
 namespace geodesic::cli {
@@ -30,6 +31,7 @@ struct SolveFlags {
   int max_iterations = 200;
   bool no_polish = false, no_wraparound = false;
   double duration = 1.0, metric_speed = 0.0;
+  TimeOptimalFlags time_optimal;
   int batch_size = 0;
   int rows = 11;
   std::string plot;
@@ -52,8 +54,8 @@ std::string Saved(double geodesic, double baseline) {
                       : "path is " + FormatNumber(-saved, 4) + " % above it (vias or limits)";
 }
 
-SummaryLines Summary(const v1::TwoPointSummary& s, const std::string& query,
-                     const std::string& peer, double client_s) {
+SummaryLines Summary(const v1::TwoPointSummary& s, const Trajectory& trajectory,
+                     const std::string& query, const std::string& peer, double client_s) {
   SummaryLines lines = {{"query", query}, {"outcome", OutcomeName(s.outcome())}};
   if (!s.message().empty()) lines.push_back({"message", s.message()});
   lines.push_back({"length", FormatNumber(s.length(), 12)});
@@ -86,6 +88,7 @@ SummaryLines Summary(const v1::TwoPointSummary& s, const std::string& query,
   lines.push_back({"nodes N", std::to_string(s.nodes())});
   lines.push_back({"duration", FormatNumber(s.duration(), 10) + " s, " +
                                    std::to_string(s.sample_count()) + " samples"});
+  for (auto& line : TimeLawLines(s.time_law(), trajectory)) lines.push_back(std::move(line));
   const v1::TwoPointTimings& t = s.timings();
   lines.push_back({"time", "solve " + FormatNumber(t.solve_seconds() * 1e3, 4) + " ms (Newton " +
                                FormatNumber(t.newton_seconds() * 1e3, 4) + ", Ipopt " +
@@ -141,7 +144,8 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
   const double client_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool converged = summary.outcome() == v1::TWO_POINT_OUTCOME_CONVERGED;
-  result.exit_code = converged ? kExitOk : kExitNotConverged;
+  const bool timed = !TimeLawFailed(summary.time_law());
+  result.exit_code = converged && timed ? kExitOk : kExitNotConverged;
   result.brief = std::string("OK ") + OutcomeName(summary.outcome()) + " length " +
                  FormatNumber(summary.length(), 12) + " iterations " +
                  std::to_string(summary.iterations());
@@ -151,13 +155,21 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
   for (const v1::Point3& p : summary.baseline().ee_path()) {
     trajectory.baseline_ee.push_back({p.x(), p.y(), p.z()});
   }
+  SetTimeLawLimits(summary.time_law(), &trajectory);
   if (f.connection.format == OutputFormat::kCsv) {
     WriteTrajectoryCsv(trajectory, std::cout);
+  } else if (f.connection.format == OutputFormat::kJointTrajectory) {
+    WriteJointTrajectoryJson(trajectory, std::cout);
   } else if (f.connection.format == OutputFormat::kTable) {
     std::cout << "Two-point geodesic (solve)\n";
-    WriteSummary(Summary(summary, query, result.peer, client_s), std::cout);
+    WriteSummary(Summary(summary, trajectory, query, result.peer, client_s), std::cout);
     std::cout << '\n';
+    WriteActiveConstraints(summary.time_law(), trajectory, std::cout);
     WriteTrajectoryTable(trajectory, f.rows, std::cout);
+  }
+  if (!timed) {
+    std::cerr << "warning: no trajectory within the limits: " << summary.time_law().message()
+              << " (exit code " << kExitNotConverged << ")\n";
   }
   if (!converged) {
     std::cerr << "warning: the solve did not converge: " << OutcomeName(summary.outcome())
@@ -244,7 +256,11 @@ int RunSolve(const SolveFlags& f) {
   if (f.method == "ipopt") options->set_method(v1::SOLVER_METHOD_IPOPT);
   if (f.method == "newton") options->set_method(v1::SOLVER_METHOD_NEWTON);
   f.sampling.Fill(app, request.mutable_sampling());
-  if (app.count("--metric-speed")) {
+  std::optional<v1::TimeOptimal> time_optimal;
+  if (!BuildTimeOptimal(f.time_optimal, f.model, app, &time_optimal, &error)) return usage();
+  if (time_optimal) {
+    *request.mutable_time_scaling()->mutable_time_optimal() = std::move(*time_optimal);
+  } else if (app.count("--metric-speed")) {
     request.mutable_time_scaling()->set_metric_speed(f.metric_speed);
   } else {
     request.mutable_time_scaling()->set_duration(app.count("--duration") ? f.duration
@@ -278,7 +294,7 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
       "Newton-shooting polish), time-scaled and sampled. "
       "Example: geodesic solve --example a --plot fig.svg");
   flags->app = app;
-  AddConnectionOptions(app, &flags->connection, true, true);
+  AddConnectionOptions(app, &flags->connection, Formats::kTrajectory, true);
   AddModelOptions(app, &flags->model);
   app->add_option("--q0", flags->q0,
                   "Start configuration, rad (deg with --degrees), comma-separated; pi allowed");
@@ -325,6 +341,9 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
                                 "Time scaling instead of --duration: constant metric speed "
                                 "√(q̇ᵀ g q̇), > 0; duration = length / speed");
   duration->excludes(speed);
+  CLI::Option* optimal = AddTimeOptimalFlags(app, &flags->time_optimal);
+  optimal->excludes(duration);
+  optimal->excludes(speed);
   app->add_option("--batch-size", flags->batch_size,
                   "Samples per streamed message, 1..4096; 0 = server default")
       ->capture_default_str();

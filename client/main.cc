@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
       "answer arrived but the solve did not converge (solve) or the integration did not reach "
       "t-final (shoot); 6 the output (e.g. --plot file) could not be written.\n"
       "Output formats (--format): table (summary and sample table), csv (header "
-      "t,q.<joint>...,qd.<joint>...,x,y,z,speed for shoot/solve, the joints named as the robot "
+      "t,q.<joint>...,qd.<joint>...,qdd.<joint>...,x,y,z,speed for shoot/solve, the joints named "
+      "as the robot "
       "names them; robots: one row per joint), json (protobuf canonical JSON, "
       "one response message per line: NDJSON of the streamed messages for shoot/solve).\n"
       "Run `geodesic SUBCOMMAND --help` for the flags of each subcommand.");

@@ -1,10 +1,21 @@
 #include "output_format.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
+#include <limits>
 
 namespace geodesic::cli {
+namespace {
+
+// values[i], or NaN where the answer carried fewer entries.
+double Entry(const std::vector<double>& values, int i) {
+  return static_cast<size_t>(i) < values.size() ? values[static_cast<size_t>(i)]
+                                                : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
 
 std::string FormatNumber(double value, int digits) {
   char buf[64];
@@ -26,14 +37,73 @@ void WriteTrajectoryCsv(const Trajectory& trajectory, std::ostream& out) {
   out << "t";
   for (int i = 0; i < n; ++i) out << ",q." << trajectory.JointName(i);
   for (int i = 0; i < n; ++i) out << ",qd." << trajectory.JointName(i);
+  for (int i = 0; i < n; ++i) out << ",qdd." << trajectory.JointName(i);
   out << ",x,y,z,speed\n";
   for (const TrajectoryPoint& p : trajectory.points) {
     out << FormatNumber(p.t, 17);
     for (int i = 0; i < n; ++i) out << ',' << FormatNumber(p.q[i], 17);
     for (int i = 0; i < n; ++i) out << ',' << FormatNumber(p.qd[i], 17);
+    for (int i = 0; i < n; ++i) out << ',' << FormatNumber(Entry(p.qdd, i), 17);
     for (double x : p.ee) out << ',' << FormatNumber(x, 17);
     out << ',' << FormatNumber(p.speed, 17) << '\n';
   }
+}
+
+namespace {
+
+// JSON has no NaN or infinity.
+std::string JsonNumber(double x) { return std::isfinite(x) ? FormatNumber(x, 17) : "null"; }
+
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + '"';
+}
+
+void JsonArray(const std::vector<double>& values, int n, std::ostream& out) {
+  out << '[';
+  for (int i = 0; i < n; ++i) out << (i > 0 ? ", " : "") << JsonNumber(Entry(values, i));
+  out << ']';
+}
+
+}  // namespace
+
+void WriteJointTrajectoryJson(const Trajectory& trajectory, std::ostream& out) {
+  const int n = trajectory.dof;
+  out << "{\n  \"joint_names\": [";
+  for (int i = 0; i < n; ++i) out << (i > 0 ? ", " : "") << JsonString(trajectory.JointName(i));
+  out << "],\n  \"points\": [";
+  bool first = true;
+  for (const TrajectoryPoint& p : trajectory.points) {
+    out << (first ? "\n" : ",\n") << "    {\"positions\": ";
+    first = false;
+    JsonArray(p.q, n, out);
+    out << ", \"velocities\": ";
+    JsonArray(p.qd, n, out);
+    out << ", \"accelerations\": ";
+    JsonArray(p.qdd, n, out);
+    // builtin_interfaces/Duration: sec (int32) and nanosec (uint32, < 1e9).
+    const double whole = std::floor(p.t);
+    long long sec = static_cast<long long>(whole);
+    long long nanosec = std::llround((p.t - whole) * 1e9);
+    if (nanosec >= 1'000'000'000) {
+      ++sec;
+      nanosec -= 1'000'000'000;
+    }
+    out << ", \"time_from_start\": {\"sec\": " << sec << ", \"nanosec\": " << nanosec << "}}";
+  }
+  out << (first ? "]\n}\n" : "\n  ]\n}\n");
 }
 
 void WriteTrajectoryTable(const Trajectory& trajectory, int max_rows, std::ostream& out) {

@@ -10,10 +10,18 @@
 
 namespace geodesic::cli {
 
-/// CSV with header "t,q.<joint>...,qd.<joint>...,x,y,z,speed" (joints by name in the order of q;
-/// t s, q rad or m, qd rad/s or m/s, x y z m, speed = metric speed), one row per sample, every
-/// number with 17 significant digits so that a reader recovers the doubles exactly.
+/// CSV with header "t,q.<joint>...,qd.<joint>...,qdd.<joint>...,x,y,z,speed" (joints by name in
+/// the order of q; t s, q rad or m, qd rad/s or m/s, qdd rad/s² or m/s², x y z m, speed = metric
+/// speed), one row per sample, every number with 17 significant digits so that a reader recovers
+/// the doubles exactly.
 void WriteTrajectoryCsv(const Trajectory& trajectory, std::ostream& out);
+
+/// JSON shaped like ROS's trajectory_msgs/JointTrajectory: {"joint_names": [...], "points":
+/// [{"positions", "velocities", "accelerations", "time_from_start": {"sec", "nanosec"}}, ...]},
+/// one point per sample, numbers with 17 significant digits (a non-finite one, which no answer
+/// carries, is written as null). time_from_start is t split into whole seconds and nanoseconds
+/// rounded to the nearest one.
+void WriteJointTrajectoryJson(const Trajectory& trajectory, std::ostream& out);
 
 /// An aligned table of at most max_rows samples (evenly spaced, always first and last), with
 /// units in the header. max_rows <= 0 prints every sample.

@@ -14,6 +14,7 @@ void AppendSamples(const geodesic::v1::SampleBatch& batch, Trajectory* trajector
     p.t = s.t();
     p.q.assign(s.q().begin(), s.q().end());
     p.qd.assign(s.qd().begin(), s.qd().end());
+    p.qdd.assign(s.qdd().begin(), s.qdd().end());
     if (s.has_ee()) p.ee = {s.ee().x(), s.ee().y(), s.ee().z()};
     p.speed = std::sqrt(s.speed_sq());
     if (trajectory->points.empty()) trajectory->dof = static_cast<int>(p.q.size());

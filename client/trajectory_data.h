@@ -14,6 +14,7 @@ struct TrajectoryPoint {
   double t = 0.0;                                 ///< s
   std::vector<double> q;                          ///< rad, dof entries
   std::vector<double> qd;                         ///< rad/s, dof entries
+  std::vector<double> qdd;                        ///< rad/s², dof entries
   std::array<double, 3> ee = {kNaN, kNaN, kNaN};  ///< end-effector position (x, y, z), m
   double speed = kNaN;  ///< metric speed √(q̇ᵀ g(q) q̇); constant along a geodesic
 
@@ -31,6 +32,9 @@ struct Trajectory {
   std::vector<TrajectoryPoint> points;
   /// End-effector path of the joint-interpolation baseline q0 -> q1 (paper Fig. 3b); may be empty.
   std::vector<std::array<double, 3>> baseline_ee;
+  /// Time-optimal answers: the joint limits applied (rad/s, rad/s²; dof entries, else empty),
+  /// drawn as bands in the plots.
+  std::vector<double> max_velocity, max_acceleration;
 
   bool has_end_effector() const { return !points.empty() && std::isfinite(points.front().ee[0]); }
   /// Name of joint i: its model name, or "q<i>" when unknown.

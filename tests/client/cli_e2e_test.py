@@ -126,11 +126,11 @@ def read_csv(text):
 
 class CaseACsv(WithServer):
     def check_straight_constant_speed(self, header, rows):
-        self.assertEqual(header, ["t", "q.joint1", "q.joint2", "qd.joint1", "qd.joint2", "x", "y",
-                                  "z", "speed"])
-        t0, x0, y0 = rows[0][0], rows[0][5], rows[0][6]
-        t1, x1, y1 = rows[-1][0], rows[-1][5], rows[-1][6]
-        for t, q0, q1, _, _, x, y, z, speed in rows:
+        self.assertEqual(header, ["t", "q.joint1", "q.joint2", "qd.joint1", "qd.joint2",
+                                  "qdd.joint1", "qdd.joint2", "x", "y", "z", "speed"])
+        t0, x0, y0 = rows[0][0], rows[0][7], rows[0][8]
+        t1, x1, y1 = rows[-1][0], rows[-1][7], rows[-1][8]
+        for t, q0, q1, _, _, _, _, x, y, z, speed in rows:
             # Independent forward kinematics of the unit 2R arm.
             self.assertAlmostEqual(x, math.cos(q0) + math.cos(q0 + q1), delta=1e-12)
             self.assertAlmostEqual(y, math.sin(q0) + math.sin(q0 + q1), delta=1e-12)
@@ -147,8 +147,8 @@ class CaseACsv(WithServer):
         self.assertEqual(len(rows), 201)
         self.assertEqual(rows[0][1:5], [math.pi / 6, 2 * math.pi / 3, 1.0, 1.0])
         # The paper's line: from (0, 1) with velocity J q̇0 = (-3/2, -√3/2).
-        self.assertAlmostEqual(rows[-1][5], -1.5, delta=1e-9)
-        self.assertAlmostEqual(rows[-1][6], 1 - math.sqrt(3) / 2, delta=1e-9)
+        self.assertAlmostEqual(rows[-1][header.index("x")], -1.5, delta=1e-9)
+        self.assertAlmostEqual(rows[-1][header.index("y")], 1 - math.sqrt(3) / 2, delta=1e-9)
         self.check_straight_constant_speed(header, rows)
 
     def test_solve_case_a_end_effector_straight_to_1e9(self):
@@ -250,10 +250,10 @@ class RealArms(WithServer):
         names = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
                  "wrist_2_joint", "wrist_3_joint"]
         self.assertEqual(header, ["t"] + ["q." + n for n in names] + ["qd." + n for n in names] +
-                         ["x", "y", "z", "speed"])
+                         ["qdd." + n for n in names] + ["x", "y", "z", "speed"])
         self.assertAlmostEqual(rows[-1][1], 0.5, delta=1e-8)
         # A spatial arm: the end effector leaves the x-y plane.
-        self.assertGreater(max(abs(r[15]) for r in rows), 0.05)
+        self.assertGreater(max(abs(r[header.index("z")]) for r in rows), 0.05)
 
     def test_urdf_file_gives_the_same_answer_as_the_builtin(self):
         common = ["--metric", "kinetic", "--q0", "0,0.2,0,-1.5,0,1.8,0.5", "--qd0",
@@ -296,6 +296,86 @@ class RealArms(WithServer):
         self.assertIn("cannot read /nonexistent.urdf", r.stderr)
         r = self.cli("shoot", "--urdf", PANDA_URDF, "--q0", "0", "--qd0", "0", expect=EXIT_USAGE)
         self.assertIn("--ee-link", r.stderr)
+
+
+class TimeOptimal(WithServer):
+    """--time-optimal: the samples keep the limits, the ends are at rest, and the ROS-shaped
+    joint-trajectory JSON carries exactly the CSV's samples."""
+
+    V, A = [1.0, 1.5], [2.0, 3.0]
+    # The limits hold on the s-grid and, between its points, to the tolerance the summary's peak
+    # ratios report (timing/ in core; the core tests check a dense resampling).
+    TOL = 1e-5
+
+    def solve(self, fmt, *extra):
+        return self.cli("solve", "--example", "a", "--time-optimal", "--max-velocity", "1,1.5",
+                        "--max-acceleration", "2,3", "--samples", "401", "--format", fmt,
+                        *extra).stdout
+
+    def test_samples_keep_the_limits_and_one_binds(self):
+        header, rows = read_csv(self.solve("csv"))
+        qd = [header.index("qd.joint1"), header.index("qd.joint2")]
+        qdd = [header.index("qdd.joint1"), header.index("qdd.joint2")]
+        worst = 0.0
+        for r in rows:
+            for i in range(2):
+                ratio = max(abs(r[qd[i]]) / self.V[i], abs(r[qdd[i]]) / self.A[i])
+                self.assertLessEqual(ratio, 1 + self.TOL, r)
+                worst = max(worst, ratio)
+        self.assertGreater(worst, 0.999)  # time-optimal: some limit is reached
+        for i in range(2):  # rest to rest
+            self.assertEqual(rows[0][qd[i]], 0.0)
+            self.assertAlmostEqual(rows[-1][qd[i]], 0.0, delta=1e-12)
+        # The same path as the default time law: it ends at the example's q1.
+        _, plain = read_csv(self.cli("solve", "--example", "a", "--format", "csv").stdout)
+        for i in (1, 2):
+            self.assertAlmostEqual(rows[-1][i], plain[-1][i], delta=1e-9)
+
+    def test_joint_trajectory_json_round_trips_the_csv(self):
+        header, rows = read_csv(self.solve("csv"))
+        doc = json.loads(self.solve("joint-trajectory"))
+        self.assertEqual(doc["joint_names"], ["joint1", "joint2"])
+        self.assertEqual(len(doc["points"]), len(rows))
+        for point, r in zip(doc["points"], rows):
+            self.assertEqual(point["positions"], r[1:3])
+            self.assertEqual(point["velocities"], r[3:5])
+            self.assertEqual(point["accelerations"], r[5:7])
+            stamp = point["time_from_start"]
+            self.assertIsInstance(stamp["sec"], int)
+            self.assertTrue(0 <= stamp["nanosec"] < 10**9)
+            self.assertAlmostEqual(stamp["sec"] + stamp["nanosec"] * 1e-9, r[0], delta=1e-9)
+
+    def test_table_shows_the_time_law_and_the_active_limits(self):
+        out = self.solve("table")
+        self.assertRegex(out, r"time law:\s+time_optimal, OK")
+        self.assertRegex(out, r"peak \|qd\|/v:\s+[0-9.]+ \(joint[12]\)")
+        self.assertIn("active limits", out)
+        self.assertRegex(out, r"(velocity|acceleration) of joint[12]")
+
+    def test_shoot_retimed_to_rest(self):
+        header, rows = read_csv(self.cli("shoot", "--example", "a", "--time-optimal",
+                                         "--max-velocity", "1,1.5", "--max-acceleration", "2,3",
+                                         "--format", "csv").stdout)
+        self.assertEqual(rows[0][header.index("qd.joint1")], 0.0)
+        self.assertGreater(rows[-1][0], 1.0)  # slower than the geodesic's own unit time
+
+    def test_bad_limits_and_flag_combinations(self):
+        r = self.cli("solve", "--example", "a", "--max-jerk", "3", expect=EXIT_USAGE)
+        self.assertIn("--max-jerk needs --time-optimal", r.stderr)
+        self.cli("solve", "--example", "a", "--time-optimal", "--duration", "2",
+                 expect=EXIT_USAGE)
+        # planar2r has no velocity or acceleration limits: the request must give them.
+        r = self.cli("solve", "--example", "a", "--time-optimal", expect=EXIT_SERVER)
+        self.assertIn("time_scaling.max_velocity", r.stderr)
+        v = ["--max-velocity", "1,1"]
+        r = self.cli("solve", "--example", "a", "--time-optimal", *v, expect=EXIT_SERVER)
+        self.assertIn("time_scaling.max_acceleration", r.stderr)
+        r = self.cli("solve", "--example", "a", "--time-optimal", *v, "--max-acceleration", "2",
+                     expect=EXIT_SERVER)
+        self.assertIn("time_scaling.max_acceleration", r.stderr)
+        r = self.cli("solve", "--example", "a", "--time-optimal", *v, "--max-acceleration",
+                     "2,-1", expect=EXIT_SERVER)
+        self.assertIn("time_scaling.max_acceleration[1]", r.stderr)
 
 
 class ExitCodes(WithServer):
