@@ -19,6 +19,10 @@ struct Dopri5Options {
   double h_max = 0.0;      ///< 0: t_final - t0
   long max_steps = 1'000'000;
   const StopSignal* stop = nullptr;
+  /// Only the first error_components components of y enter the error norm (0: all). For
+  /// systems carrying sensitivities alongside the state (variational equations), whose accuracy
+  /// follows the state's.
+  long error_components = 0;
 };
 
 enum class Dopri5Status {

@@ -93,9 +93,9 @@ class DenseStep final : public Dopri5Step {
 };
 
 double ErrorNorm(const VectorXd& e, const VectorXd& y0, const VectorXd& y1, double rtol,
-                 double atol) {
+                 double atol, long components) {
   double sum = 0.0;
-  const Eigen::Index n = e.size();
+  const Eigen::Index n = components > 0 ? std::min<Eigen::Index>(components, e.size()) : e.size();
   for (Eigen::Index i = 0; i < n; ++i) {
     const double sk = atol + rtol * std::max(std::abs(y0[i]), std::abs(y1[i]));
     const double r = e[i] / sk;
@@ -220,7 +220,7 @@ Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& 
     }
 
     err = h * (kE1 * k1 + kE3 * k.k3 + kE4 * k.k4 + kE5 * k.k5 + kE6 * k.k6 + kE7 * k7);
-    const double e = ErrorNorm(err, y, y1, rtol, atol);
+    const double e = ErrorNorm(err, y, y1, rtol, atol, options.error_components);
     if (!std::isfinite(e)) {
       ++result.rejected;
       last_rejected = true;

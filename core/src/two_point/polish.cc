@@ -9,6 +9,7 @@
 
 #include "common/format.h"
 #include "geodesic/integrator.h"
+#include "integrate/dop853.h"
 #include "integrate/geodesic_ode.h"
 
 namespace geodesic::internal {
@@ -28,6 +29,9 @@ ShotResult ShootGeodesic(const Metric& metric, const Eigen::VectorXd& q0, const 
   // needs thousands runs into a near-singular region, and Newton gives up on it.
   opt.max_steps = 5'000;
   opt.stop = stop;
+  // The Jacobian only steers Newton: its accuracy follows the geodesic's, which alone is
+  // error-controlled.
+  if (with_jacobian) opt.error_components = 2 * n;
   StepObserver observer;
   int next = 0;
   if (segments > 0) {
@@ -41,7 +45,10 @@ ShotResult ShootGeodesic(const Metric& metric, const Eigen::VectorXd& q0, const 
       return true;
     };
   }
-  const Dopri5Result res = IntegrateDopri5(ode.AsRhs(), 0.0, y0, 1.0, opt, observer);
+  // DOP853: at the verification shots' rtol 1e-11 it needs a fifth of Dormand–Prince 5(4)'s
+  // steps and half its right-hand side evaluations; at the Jacobian's 1e-7 about as many
+  // evaluations in fewer steps.
+  const Dopri5Result res = IntegrateDop853(ode.AsRhs(), 0.0, y0, 1.0, opt, observer);
   shot.stopped = res.status == Dopri5Status::kCancelled  ? StopReason::kCancelled
                  : res.status == Dopri5Status::kDeadline ? StopReason::kDeadline
                                                          : StopReason::kNone;
@@ -66,8 +73,8 @@ ShotResult ShootGeodesic(const Metric& metric, const Eigen::VectorXd& q0, const 
 // the step; the residual decides convergence, so only it needs full accuracy.
 PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
                               const Eigen::VectorXd& q1, const Eigen::VectorXd& v0_guess,
-                              double tolerance, int segments, const StopSignal* stop) {
-  constexpr int kMaxIterations = 12;
+                              double tolerance, int segments, const StopSignal* stop,
+                              int max_iterations) {
   constexpr int kMaxSlowSteps = 3;
   constexpr double kLooseRtol = 1e-7;
   constexpr double kTightRtol = 1e-11;
@@ -148,9 +155,9 @@ PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
       out.message = ok ? "Newton shooting did not reduce the residual" : why;
       return out;
     }
-    if (out.iterations >= kMaxIterations) {
+    if (out.iterations >= max_iterations) {
       out.message = "Newton shooting did not reach the tolerance in " +
-                    std::to_string(kMaxIterations) + " iterations (residual " + FormatDouble(norm) +
+                    std::to_string(max_iterations) + " iterations (residual " + FormatDouble(norm) +
                     ")";
       return out;
     }

@@ -25,10 +25,13 @@ struct PolishResult {
   std::vector<Eigen::VectorXd> nodes;
 };
 
-/// Newton iterations from v0_guess until the endpoint residual is <= tolerance.
+/// Newton iterations from v0_guess until the endpoint residual is <= tolerance, at most
+/// max_iterations of them.
+inline constexpr int kPolishMaxIterations = 12;
 PolishResult PolishByShooting(const Metric& metric, const Eigen::VectorXd& q0,
                               const Eigen::VectorXd& q1, const Eigen::VectorXd& v0_guess,
-                              double tolerance, int segments, const StopSignal* stop);
+                              double tolerance, int segments, const StopSignal* stop,
+                              int max_iterations = kPolishMaxIterations);
 
 struct ShotResult {
   bool ok = false;
