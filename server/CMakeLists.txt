@@ -2,7 +2,7 @@
 # tests and the benchmark run the real service in-process.
 find_package(CLI11 CONFIG REQUIRED)
 
-add_library(geodesic_server_lib convert.cc logging.cc server.cc service.cc)
+add_library(geodesic_server_lib convert.cc logging.cc server.cc service.cc slot_lender.cc)
 target_include_directories(geodesic_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(geodesic_server_lib
   PUBLIC geodesic_core geodesic_proto geodesic_rpc_support gRPC::grpc++ spdlog::spdlog

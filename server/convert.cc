@@ -1,7 +1,9 @@
 #include "convert.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -136,6 +138,33 @@ TimeScaling TimeScalingFromProto(const v1::TimeScaling& scaling) {
   return TimeScaling::Duration(1.0);
 }
 
+StatusOr<TwoPointSearch> SearchFromProto(v1::TwoPointSearch search) {
+  switch (search) {
+    case v1::TWO_POINT_SEARCH_UNSPECIFIED:
+    case v1::TWO_POINT_SEARCH_MULTI_START:
+      return TwoPointSearch::kMultiStart;
+    case v1::TWO_POINT_SEARCH_LOCAL:
+      return TwoPointSearch::kLocal;
+    case v1::TWO_POINT_SEARCH_EXHAUSTIVE:
+      return TwoPointSearch::kExhaustive;
+    default:
+      return InvalidArgumentError("options.search",
+                                  fmt::format("unknown search {}", static_cast<int>(search)));
+  }
+}
+
+v1::TwoPointSearch SearchToProto(TwoPointSearch search) {
+  switch (search) {
+    case TwoPointSearch::kLocal:
+      return v1::TWO_POINT_SEARCH_LOCAL;
+    case TwoPointSearch::kMultiStart:
+      return v1::TWO_POINT_SEARCH_MULTI_START;
+    case TwoPointSearch::kExhaustive:
+      return v1::TWO_POINT_SEARCH_EXHAUSTIVE;
+  }
+  return v1::TWO_POINT_SEARCH_UNSPECIFIED;
+}
+
 StatusOr<TwoPointMethod> MethodFromProto(v1::SolverMethod method) {
   switch (method) {
     case v1::SOLVER_METHOD_UNSPECIFIED:
@@ -149,6 +178,49 @@ StatusOr<TwoPointMethod> MethodFromProto(v1::SolverMethod method) {
       return InvalidArgumentError(
           "options.method", fmt::format("unknown solver method {}", static_cast<int>(method)));
   }
+}
+
+StatusOr<TwoPointSettings> SettingsFromProto(const v1::TwoPointSolverOptions& o) {
+  TwoPointSettings s;
+  if (o.has_tolerance()) s.tolerance = o.tolerance();
+  if (o.has_max_iterations()) s.max_iterations = o.max_iterations();
+  if (o.has_polish()) s.polish = o.polish();
+  if (o.has_polish_tolerance()) s.polish_tolerance = o.polish_tolerance();
+  if (o.has_try_wraparound()) s.try_wraparound = o.try_wraparound();
+  StatusOr<TwoPointMethod> method = MethodFromProto(o.method());
+  if (!method.ok()) return method.status();
+  s.method = *method;
+  StatusOr<TwoPointSearch> search = SearchFromProto(o.search());
+  if (!search.ok()) return search.status();
+  s.search = *search;
+  if (o.has_search_seed()) s.search_seed = o.search_seed();
+  return s;
+}
+
+// "q0[1]" -> "configurations[7].q[1]" (and "q0" -> "configurations[7].q").
+Status RenameConfigurationField(const Status& status, int i, int j) {
+  const std::string& field = status.field();
+  for (const auto& [name, index] : {std::pair<std::string, int>{"q0", i}, {"q1", j}}) {
+    if (field.rfind(name, 0) == 0 && (field.size() == name.size() || field[name.size()] == '[')) {
+      return Status(status.code(),
+                    fmt::format("configurations[{}].q{}", index, field.substr(name.size())),
+                    status.message());
+    }
+  }
+  return status;
+}
+
+// Joint-space distance with periodic joints wrapped into (-π, π].
+double WrappedDistance(const VectorXd& a, const VectorXd& b, const JointLimits* limits) {
+  double sum = 0.0;
+  for (Eigen::Index k = 0; k < a.size(); ++k) {
+    double d = b[k] - a[k];
+    if (limits != nullptr && limits->IsPeriodic(static_cast<int>(k))) {
+      d = std::remainder(d, 2.0 * std::numbers::pi);
+    }
+    sum += d * d;
+  }
+  return std::sqrt(sum);
 }
 
 }  // namespace
@@ -233,17 +305,194 @@ StatusOr<TwoPointInput> TwoPointFromProto(const v1::SolveTwoPointRequest& reques
   if (!sampling.ok()) return sampling.status();
   p.sampling = *sampling;
 
-  const v1::TwoPointSolverOptions& o = request.options();
-  TwoPointSettings& s = in.settings;
-  if (o.has_tolerance()) s.tolerance = o.tolerance();
-  if (o.has_max_iterations()) s.max_iterations = o.max_iterations();
-  if (o.has_polish()) s.polish = o.polish();
-  if (o.has_polish_tolerance()) s.polish_tolerance = o.polish_tolerance();
-  if (o.has_try_wraparound()) s.try_wraparound = o.try_wraparound();
-  StatusOr<TwoPointMethod> method = MethodFromProto(o.method());
-  if (!method.ok()) return method.status();
-  s.method = *method;
+  StatusOr<TwoPointSettings> settings = SettingsFromProto(request.options());
+  if (!settings.ok()) return settings.status();
+  in.settings = *settings;
   return in;
+}
+
+namespace {
+v1::TwoPointOutcome TwoPointOutcomeToProto(TwoPointOutcome outcome);
+}  // namespace
+
+StatusOr<std::pair<int, int>> BatchInput::ItemAt(long index) const {
+  const int n = static_cast<int>(configurations.size());
+  switch (items) {
+    case Items::kPairs: {
+      const auto [i, j] = pairs[static_cast<size_t>(index)];
+      const std::string field = fmt::format("pairs[{}]", index);
+      if (i < 0 || i >= n) {
+        return InvalidArgumentError(field + ".i", fmt::format("must be in [0, {}), got {}", n, i));
+      }
+      if (j < 0 || j >= n) {
+        return InvalidArgumentError(field + ".j", fmt::format("must be in [0, {}), got {}", n, j));
+      }
+      return std::pair<int, int>{i, j};
+    }
+    case Items::kAllPairs: {
+      // Row i starts at S(i) = i·n − i(i+1)/2: invert by the quadratic formula, then correct
+      // for its rounding.
+      const auto row_start = [n](long i) { return i * n - i * (i + 1) / 2; };
+      const double b = 2.0 * n - 1.0;
+      long i = static_cast<long>(
+          (b - std::sqrt(std::max(0.0, b * b - 8.0 * static_cast<double>(index)))) / 2.0);
+      i = std::clamp(i, 0L, static_cast<long>(std::max(n - 2, 0)));
+      while (i > 0 && row_start(i) > index) --i;
+      while (i + 1 < n - 1 && row_start(i + 1) <= index) ++i;
+      return std::pair<int, int>{static_cast<int>(i),
+                                 static_cast<int>(i + 1 + (index - row_start(i)))};
+    }
+    case Items::kNearest: {
+      const int i = static_cast<int>(index / knn), r = static_cast<int>(index % knn);
+      const std::vector<int>& near = nearest[static_cast<size_t>(i)];
+      if (r >= static_cast<int>(near.size())) {
+        return InvalidArgumentError(
+            "knn", fmt::format("configuration {} has only {} valid neighbours", i, near.size()));
+      }
+      return std::pair<int, int>{i, near[static_cast<size_t>(r)]};
+    }
+  }
+  return InvalidArgumentError("", "unknown item list");
+}
+
+StatusOr<TwoPointSolver> BatchInput::SolverFor(const Metric& metric, int i, int j) const {
+  TwoPointProblem p = base;
+  p.q0 = configurations[static_cast<size_t>(i)];
+  p.q1 = configurations[static_cast<size_t>(j)];
+  StatusOr<TwoPointSolver> solver = TwoPointSolver::Create(metric, std::move(p), settings);
+  if (!solver.ok()) return RenameConfigurationField(solver.status(), i, j);
+  return solver;
+}
+
+StatusOr<BatchInput> BatchFromProto(const v1::SolveTwoPointBatchRequest& request,
+                                    const Robot& robot, const ServiceLimits& limits) {
+  BatchInput in;
+  const int n = request.configurations_size();
+  if (n > limits.max_batch_configurations) {
+    return InvalidArgumentError("configurations",
+                                fmt::format("has {} entries, more than this server's cap of {}", n,
+                                            limits.max_batch_configurations));
+  }
+  for (const v1::Configuration& c : request.configurations()) {
+    in.configurations.push_back(VectorFromProto(c.q()));
+  }
+  TwoPointProblem& p = in.base;
+  if (request.nodes() != 0) p.nodes = request.nodes();
+  if (p.nodes < 2 || p.nodes > limits.max_nodes) {
+    return InvalidArgumentError(
+        "nodes",
+        fmt::format("must be in [2, {}] (this server's cap), got {}", limits.max_nodes, p.nodes));
+  }
+  if (request.has_limits()) {
+    StatusOr<JointLimits> joint_limits = LimitsFromProto(request.limits(), robot.dof());
+    if (!joint_limits.ok()) return joint_limits.status().WithFieldPrefix("limits");
+    p.limits = std::move(*joint_limits);
+  } else {
+    p.limits = robot.limits();
+  }
+  p.time_scaling = TimeScalingFromProto(request.time_scaling());
+  GEODESIC_RETURN_IF_ERROR(p.time_scaling.Validate());
+  p.sampling.reset();
+  p.baseline = false;
+  if (request.has_sampling()) {
+    StatusOr<Sampling> sampling = SamplingFromProto(request.sampling(), limits);
+    if (!sampling.ok()) return sampling.status();
+    const double span = p.time_scaling.duration > 0.0 ? p.time_scaling.duration : 1.0;
+    GEODESIC_RETURN_IF_ERROR(sampling->Validate(span, "sampling"));
+    p.sampling = *sampling;
+  }
+  StatusOr<TwoPointSettings> settings = SettingsFromProto(request.options());
+  if (!settings.ok()) return settings.status();
+  in.settings = *settings;
+  GEODESIC_RETURN_IF_ERROR(in.settings.Validate());
+
+  const int requested = request.batch_size();
+  if (requested < 0 || requested > limits.max_batch_size) {
+    return InvalidArgumentError("batch_size",
+                                fmt::format("must be 0 (server default) or 1..{}, got {}",
+                                            limits.max_batch_size, requested));
+  }
+  in.batch_size = requested > 0 ? requested : (p.sampling ? 1 : 64);
+
+  if (request.pairs_size() > 0) {
+    if (request.knn() != 0) return InvalidArgumentError("knn", "must be 0 when pairs are given");
+    in.items = BatchInput::Items::kPairs;
+    for (const v1::ConfigurationPair& pair : request.pairs())
+      in.pairs.push_back({pair.i(), pair.j()});
+    in.total = request.pairs_size();
+  } else if (request.knn() != 0) {
+    if (request.knn() < 0 || request.knn() >= std::max(n, 1)) {
+      return InvalidArgumentError("knn",
+                                  fmt::format("must be in [0, {}), got {}", n, request.knn()));
+    }
+    in.items = BatchInput::Items::kNearest;
+    in.knn = request.knn();
+    in.total = static_cast<long>(n) * in.knn;
+    // Valid configurations only can be neighbours (an invalid one fails its own items).
+    std::vector<bool> valid(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      const VectorXd& q = in.configurations[static_cast<size_t>(i)];
+      valid[static_cast<size_t>(i)] = q.size() == robot.dof() && q.allFinite();
+    }
+    const JointLimits* joint_limits = p.limits ? &*p.limits : nullptr;
+    in.nearest.resize(static_cast<size_t>(n));
+    std::vector<std::pair<double, int>> by;
+    for (int i = 0; i < n; ++i) {
+      if (!valid[static_cast<size_t>(i)]) continue;
+      by.clear();
+      for (int j = 0; j < n; ++j) {
+        if (j == i || !valid[static_cast<size_t>(j)]) continue;
+        by.push_back({WrappedDistance(in.configurations[static_cast<size_t>(i)],
+                                      in.configurations[static_cast<size_t>(j)], joint_limits),
+                      j});
+      }
+      const size_t k = std::min(by.size(), static_cast<size_t>(in.knn));
+      std::partial_sort(by.begin(), by.begin() + static_cast<long>(k), by.end());
+      for (size_t r = 0; r < k; ++r) in.nearest[static_cast<size_t>(i)].push_back(by[r].second);
+    }
+  } else {
+    in.items = BatchInput::Items::kAllPairs;
+    in.total = static_cast<long>(n) * (n - 1) / 2;
+  }
+  if (request.first_item() < 0 || request.first_item() > in.total) {
+    return InvalidArgumentError(
+        "first_item", fmt::format("must be in [0, {}], got {}", in.total, request.first_item()));
+  }
+  if (request.item_count() < 0) return InvalidArgumentError("item_count", "must be >= 0");
+  in.first = request.first_item();
+  in.count = request.item_count() == 0 ? in.total - in.first
+                                       : std::min(request.item_count(), in.total - in.first);
+  if (in.count > limits.max_batch_items) {
+    return InvalidArgumentError(
+        in.items == BatchInput::Items::kPairs ? "pairs" : "item_count",
+        fmt::format("{} items, more than this server's cap of {} per request (send chunks: "
+                    "first_item, item_count)",
+                    in.count, limits.max_batch_items));
+  }
+  return in;
+}
+
+void ItemErrorToProto(const Status& status, v1::ItemError* out) {
+  out->set_code(static_cast<int>(GrpcCode(status.code())));
+  out->set_field(status.field());
+  out->set_message(status.message());
+}
+
+void BatchItemToProto(const TwoPointResult& r, v1::BatchItem* out) {
+  out->set_outcome(TwoPointOutcomeToProto(r.outcome));
+  out->set_message(r.message);
+  out->set_length(r.length);
+  out->set_energy(r.energy);
+  out->mutable_v0()->Add(r.v0.data(), r.v0.data() + r.v0.size());
+  out->mutable_wrap()->Add(r.wrap.begin(), r.wrap.end());
+  out->set_endpoint_residual(r.endpoint_residual);
+  out->set_polish_succeeded(r.polish_succeeded);
+  out->set_iterations(r.iterations);
+  SearchReportToProto(r.search, out->mutable_search());
+  out->mutable_samples()->Reserve(static_cast<int>(r.samples.size()));
+  for (const Sample& sample : r.samples) SampleToProto(sample, out->add_samples());
+  out->set_duration(r.duration);
+  out->set_solve_seconds(r.timings.solve_s + r.timings.sampling_s);
 }
 
 void PointToProto(const Eigen::Vector3d& p, v1::Point3* out) {
@@ -376,6 +625,29 @@ void TwoPointSummaryToProto(const TwoPointResult& result, v1::TwoPointSummary* o
   timings->set_polish_seconds(result.timings.polish_s);
   timings->set_solve_seconds(result.timings.solve_s);
   timings->set_sampling_seconds(result.timings.sampling_s);
+  SearchReportToProto(result.search, out->mutable_search());
+}
+
+void SearchReportToProto(const TwoPointSearchReport& r, v1::SearchReport* out) {
+  out->set_mode(SearchToProto(r.mode));
+  out->set_seed(r.seed);
+  out->set_starts(r.starts);
+  out->set_polished(r.polished);
+  out->set_images_searched(r.images_searched);
+  out->set_images_excluded(r.images_excluded);
+  for (const FoundGeodesic& g : r.geodesics) {
+    v1::FoundGeodesic* f = out->add_geodesics();
+    f->set_length(g.length);
+    f->mutable_wrap()->Add(g.wrap.begin(), g.wrap.end());
+    f->mutable_v0()->Add(g.v0.data(), g.v0.data() + g.v0.size());
+    f->set_verified(g.verified);
+    f->set_endpoint_residual(g.endpoint_residual);
+    f->set_start(g.start);
+  }
+  out->set_geodesics_found(r.geodesics_found);
+  out->set_missed_lower_bound(r.missed_lower_bound);
+  out->set_bound_factor(r.bound_factor);
+  out->set_note(r.note);
 }
 
 grpc::StatusCode GrpcCode(StatusCode code) {

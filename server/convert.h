@@ -5,6 +5,7 @@
 // its fields as the proto does, so no field is renamed here. No numerics here.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <grpcpp/support/status.h>
@@ -51,6 +52,36 @@ struct TwoPointInput {
 StatusOr<TwoPointInput> TwoPointFromProto(const v1::SolveTwoPointRequest& request,
                                           const Robot& robot, const ServiceLimits& limits);
 
+/// A SolveTwoPointBatch request in core's terms. Request-level problems (settings, caps, knn,
+/// the chunk) are errors of the whole request; a bad configuration or pair is an error of the
+/// items that use it (ItemFor).
+struct BatchInput {
+  TwoPointProblem base;  ///< every item's problem but q0 and q1
+  TwoPointSettings settings;
+  std::vector<VectorXd> configurations;
+  enum class Items { kPairs, kAllPairs, kNearest };
+  Items items = Items::kAllPairs;
+  std::vector<std::pair<int, int>> pairs;  ///< kPairs
+  std::vector<std::vector<int>> nearest;   ///< kNearest: per configuration, knn indices
+  int knn = 0;
+  long total = 0;             ///< items in the whole list
+  long first = 0, count = 0;  ///< the chunk of this request
+  int batch_size = 64;        ///< items per streamed message
+
+  /// Item `index` of the whole list: (i, j), or the error that fails it ("pairs[3].j: ...",
+  /// "knn: ...").
+  StatusOr<std::pair<int, int>> ItemAt(long index) const;
+  /// The item's problem, validated by core, with errors named after the batch request's fields
+  /// ("configurations[7].q[1]: is NaN").
+  StatusOr<TwoPointSolver> SolverFor(const Metric& metric, int i, int j) const;
+};
+StatusOr<BatchInput> BatchFromProto(const v1::SolveTwoPointBatchRequest& request,
+                                    const Robot& robot, const ServiceLimits& limits);
+/// An item's fields from its result.
+void BatchItemToProto(const TwoPointResult& result, v1::BatchItem* out);
+/// An item's error.
+void ItemErrorToProto(const Status& status, v1::ItemError* out);
+
 void SampleToProto(const Sample& sample, v1::Sample* out);
 void MatrixToProto(const MatrixXd& m, v1::Matrix* out);
 void PointToProto(const Eigen::Vector3d& p, v1::Point3* out);
@@ -59,6 +90,7 @@ void RobotInfoToProto(const Robot& robot, const std::string& description, v1::Ro
 /// Summary fields from core's result (timings of the server part are filled by the caller).
 void ShootSummaryToProto(const ShootingResult& result, v1::ShootSummary* out);
 void TwoPointSummaryToProto(const TwoPointResult& result, v1::TwoPointSummary* out);
+void SearchReportToProto(const TwoPointSearchReport& report, v1::SearchReport* out);
 
 /// Core code -> gRPC code, one to one.
 grpc::StatusCode GrpcCode(StatusCode code);

@@ -1,7 +1,9 @@
 #include "service.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,9 @@ namespace {
 
 constexpr std::string_view kShoot = "Shoot";
 constexpr std::string_view kSolveTwoPoint = "SolveTwoPoint";
+constexpr std::string_view kSolveTwoPointBatch = "SolveTwoPointBatch";
+// A batch writes its pending items at least this often while items complete.
+constexpr double kBatchFlushSeconds = 0.02;
 constexpr std::string_view kEvaluateMetric = "EvaluateMetric";
 constexpr std::string_view kListRobots = "ListRobots";
 
@@ -221,7 +226,8 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
     return TwoPointSolver::Create(*call.model.metric, std::move(in->problem), in->settings);
   };
   const auto run = [&](Call& call, const TwoPointSolver& solver, StopPolicy& stop) -> grpc::Status {
-    SolveControl control{&stop.signal, {}};
+    // The search's starts run on this thread and on the idle solve slots the lender finds.
+    SolveControl control{&stop.signal, {}, &lender_};
     if (request->report_progress()) {
       control.progress = [&](const SolverProgress& p) {
         v1::SolveTwoPointResponse response;
@@ -253,6 +259,103 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
     return grpc::Status::OK;
   };
   return HandleSolve(kSolveTwoPoint, context, request->robot(), request->metric(), prepare, run);
+}
+
+grpc::Status GeodesicServiceImpl::SolveTwoPointBatch(
+    grpc::ServerContext* context, const v1::SolveTwoPointBatchRequest* request,
+    grpc::ServerWriter<v1::SolveTwoPointBatchResponse>* writer) {
+  const auto prepare = [&](Call& call) -> StatusOr<BatchInput> {
+    StatusOr<BatchInput> in = BatchFromProto(*request, *call.model.robot, limits_);
+    if (in.ok()) call.log.Set("items", static_cast<std::int64_t>(in->count));
+    return in;
+  };
+  const auto run = [&](Call& call, const BatchInput& batch, StopPolicy& stop) -> grpc::Status {
+    const Metric& metric = *call.model.metric;
+    std::mutex write_mutex;  // guards everything below it and the writer
+    v1::SolveTwoPointBatchResponse pending;
+    long done = 0, converged = 0, not_converged = 0, failed = 0;
+    bool stopped = false;
+    auto last_write = std::chrono::steady_clock::now();
+    const auto write_pending = [&] {  // with write_mutex held
+      v1::BatchItems* items = pending.mutable_items();
+      items->set_items_done(done);
+      items->set_items_total(batch.count);
+      // A failed write means the client is gone: stop at the next item or iteration.
+      if (!writer->Write(pending)) stop.signal.RequestCancel();
+      pending.Clear();
+      last_write = std::chrono::steady_clock::now();
+    };
+    std::atomic<int> running{0}, max_running{0};
+    lender_.ParallelFor(static_cast<int>(batch.count), [&](int k) {
+      // A stopped batch starts no more items; the running ones stop within an iteration.
+      if (stop.signal.Check() != StopReason::kNone) return;
+      ++batch_items_started_;
+      const int now_running = ++running;
+      for (int seen = max_running.load();
+           now_running > seen && !max_running.compare_exchange_weak(seen, now_running);) {
+      }
+      v1::BatchItem item;
+      const long index = batch.first + k;
+      item.set_index(index);
+      bool solved = false, ok = false;
+      const auto t0 = std::chrono::steady_clock::now();
+      StatusOr<std::pair<int, int>> ij = batch.ItemAt(index);
+      if (!ij.ok()) {
+        ItemErrorToProto(ij.status(), item.mutable_error());
+      } else {
+        item.set_i(ij->first);
+        item.set_j(ij->second);
+        StatusOr<TwoPointSolver> solver = batch.SolverFor(metric, ij->first, ij->second);
+        StatusOr<TwoPointResult> result =
+            solver.ok() ? solver->Solve(SolveControl{&stop.signal, {}, nullptr})
+                        : StatusOr<TwoPointResult>(solver.status());
+        if (!result.ok()) {
+          ItemErrorToProto(result.status(), item.mutable_error());
+        } else if (result->outcome == TwoPointOutcome::kCancelled ||
+                   result->outcome == TwoPointOutcome::kDeadline) {
+          --running;
+          std::lock_guard<std::mutex> lock(write_mutex);
+          stopped = true;  // not an answer: the item did not complete
+          return;
+        } else {
+          BatchItemToProto(*result, &item);
+          solved = true;
+          ok = result->outcome == TwoPointOutcome::kConverged;
+        }
+      }
+      item.set_solve_seconds(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      --running;
+      std::lock_guard<std::mutex> lock(write_mutex);
+      ++done;
+      (solved ? (ok ? converged : not_converged) : failed) += 1;
+      *pending.mutable_items()->add_items() = std::move(item);
+      const bool due =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_write).count() >=
+          kBatchFlushSeconds;
+      if (pending.items().items_size() >= batch.batch_size || due) write_pending();
+    });
+    std::lock_guard<std::mutex> lock(write_mutex);
+    if (pending.items().items_size() > 0) write_pending();
+    call.log.Set("items_done", static_cast<std::int64_t>(done));
+    call.log.Set("items_failed", static_cast<std::int64_t>(failed));
+    call.log.Set("parallelism", static_cast<std::int64_t>(max_running.load()));
+    if (stopped || stop.signal.Check() != StopReason::kNone) {
+      return stop.Stopped(context, call.log.ElapsedSeconds());
+    }
+    v1::SolveTwoPointBatchResponse response;
+    v1::BatchSummary* summary = response.mutable_summary();
+    summary->set_items_total(batch.count);
+    summary->set_items_converged(converged);
+    summary->set_items_not_converged(not_converged);
+    summary->set_items_failed(failed);
+    summary->set_max_parallelism(max_running.load());
+    summary->set_server_seconds(call.log.ElapsedSeconds());
+    writer->WriteLast(response, grpc::WriteOptions());
+    return grpc::Status::OK;
+  };
+  return HandleSolve(kSolveTwoPointBatch, context, request->robot(), request->metric(), prepare,
+                     run);
 }
 
 grpc::Status GeodesicServiceImpl::EvaluateMetric(grpc::ServerContext* context,

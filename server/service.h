@@ -12,6 +12,7 @@
 
 #include "geodesic/v1/geodesic.grpc.pb.h"
 #include "service_limits.h"
+#include "slot_lender.h"
 
 namespace geodesic::server {
 namespace v1 = ::geodesic::v1;
@@ -21,12 +22,16 @@ namespace geodesic::server {
 
 class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Service {
  public:
-  explicit GeodesicServiceImpl(ServiceLimits limits) : limits_(limits) {}
+  explicit GeodesicServiceImpl(ServiceLimits limits)
+      : limits_(limits), lender_(&in_flight_, limits.max_concurrent_solves) {}
 
   grpc::Status Shoot(grpc::ServerContext* context, const v1::ShootRequest* request,
                      grpc::ServerWriter<v1::ShootResponse>* writer) override;
   grpc::Status SolveTwoPoint(grpc::ServerContext* context, const v1::SolveTwoPointRequest* request,
                              grpc::ServerWriter<v1::SolveTwoPointResponse>* writer) override;
+  grpc::Status SolveTwoPointBatch(
+      grpc::ServerContext* context, const v1::SolveTwoPointBatchRequest* request,
+      grpc::ServerWriter<v1::SolveTwoPointBatchResponse>* writer) override;
   grpc::Status EvaluateMetric(grpc::ServerContext* context,
                               const v1::EvaluateMetricRequest* request,
                               v1::EvaluateMetricResponse* response) override;
@@ -38,6 +43,10 @@ class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Servic
   int solves_in_flight() const { return in_flight_.load(); }
   /// Requests answered since start, by any RPC.
   long requests_served() const { return served_.load(); }
+  /// Batch items whose solve was started since start (a stopped batch starts no more).
+  long batch_items_started() const { return batch_items_started_.load(); }
+  /// Lends idle solve slots to the starts of a search and the items of a batch.
+  const SlotLender& lender() const { return lender_; }
 
  private:
   class SolveSlot;
@@ -60,6 +69,8 @@ class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Servic
   ServiceLimits limits_;
   std::atomic<int> in_flight_{0};
   std::atomic<long> served_{0};
+  std::atomic<long> batch_items_started_{0};
+  SlotLender lender_;  // after in_flight_, which it reads
 };
 
 }  // namespace geodesic::server

@@ -20,6 +20,8 @@ struct ServiceLimits {
       4;  ///< in-flight Shoot + SolveTwoPoint calls; more: RESOURCE_EXHAUSTED
   double max_solve_seconds =
       300;  ///< server-side deadline of a solve (the client's may be shorter)
+  long max_batch_items = 1'000'000;       ///< items of one SolveTwoPointBatch request (or chunk)
+  int max_batch_configurations = 20'000;  ///< configurations of one SolveTwoPointBatch request
 
   /// Names the offending field ("max_nodes") in flag terms.
   Status Validate() const;

@@ -44,6 +44,7 @@ struct SolveArgs {
   double polish_tolerance = 1e-10;
   bool try_wraparound = true;
   TwoPointMethod method = TwoPointMethod::kAuto;
+  TwoPointSearch search = TwoPointSettings{}.search;
   const StopSignal* stop = nullptr;
   /// No samples unless asked for: most tests look at the nodes.
   std::optional<Sampling> sampling;
@@ -69,6 +70,7 @@ struct SolveArgs {
     s.polish_tolerance = polish_tolerance;
     s.try_wraparound = try_wraparound;
     s.method = method;
+    s.search = search;
     return s;
   }
 };

@@ -51,11 +51,13 @@ std::vector<Case> Cases() {
   cases.push_back(limited);
   cases.push_back({combined, Vec({0.0, 0.0, 0.0}), Vec({0.5, 0.4, -0.3}), {}});
   cases.push_back({MakeSphereMetric(), Vec({1.0, 0.2}), Vec({2.0, 1.5}), {}});
-  // Every case through Ipopt alone as well: Newton needs no lock, Ipopt (MUMPS) does.
+  // Every case through Ipopt alone as well: Newton needs no lock, Ipopt (MUMPS) does. (One
+  // descent each: a multi-start search of Ipopt solves under the lock would take seconds.)
   const size_t automatic = cases.size();
   for (size_t i = 0; i < automatic; ++i) {
     Case c = cases[i];
     c.options.method = TwoPointMethod::kIpopt;
+    c.options.search = TwoPointSearch::kLocal;
     cases.push_back(c);
   }
   return cases;
@@ -126,7 +128,8 @@ TEST(TwoPointStop, CancelInProgressCallbackStopsAtThatIteration) {
     SolveArgs options;
     options.stop = &stop;
     options.method = method;
-    options.tolerance = 1e-14;  // many iterations without the cancel
+    options.search = TwoPointSearch::kLocal;  // progress per back-end iteration
+    options.tolerance = 1e-14;                // many iterations without the cancel
     constexpr int kCancelAt = 2;
     int last_seen = -1;
     const auto r = SolveTwoPoint(*metric, Vec({0.0, 0.3}), Vec({2.8, -2.0}), options,

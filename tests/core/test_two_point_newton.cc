@@ -101,6 +101,7 @@ TEST(TwoPointNewton, ConvergesQuadratically) {
     std::vector<double> gnorm;
     SolveArgs o = Unpolished(TwoPointMethod::kNewton, 64);
     o.tolerance = 1e-13;
+    o.search = TwoPointSearch::kLocal;  // one descent, whose iterations the progress reports
     const auto r = SolveTwoPoint(*c.metric, c.q0, c.q1, o,
                                  [&](const SolverProgress& p) { gnorm.push_back(p.inf_du); });
     ASSERT_THAT(r, IsOk());
@@ -187,6 +188,7 @@ TEST(TwoPointNewton, StopsOnTheRoundOffFloorAndSaysSo) {
   const MetricPtr metric = *MakeRobotMetric(PaperPlanar3R(), {MetricKind::kCombined, 1.0, 1.0});
   SolveArgs o = Unpolished(TwoPointMethod::kNewton, 20000);
   o.tolerance = 1e-13;
+  o.search = TwoPointSearch::kLocal;  // one descent: its iterations are the back end's
   const auto r = SolveTwoPoint(*metric, Vec({0.0, 0.0, 0.0}), Vec({0.318, 0.169, 0.192}), o);
   ASSERT_THAT(r, IsOk());
   EXPECT_EQ(r->outcome, TwoPointOutcome::kConverged) << r->message;

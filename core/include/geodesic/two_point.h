@@ -16,11 +16,13 @@
 #include <vector>
 
 #include "geodesic/baseline.h"
+#include "geodesic/executor.h"
 #include "geodesic/joint_limits.h"
 #include "geodesic/metric.h"
 #include "geodesic/status.h"
 #include "geodesic/stop.h"
 #include "geodesic/trajectory.h"
+#include "geodesic/two_point_search.h"
 
 namespace geodesic {
 
@@ -58,6 +60,9 @@ struct TwoPointProblem {
   TimeScaling time_scaling = TimeScaling::Duration(1.0);
   /// Where to sample the answer in time; unset: no samples (lengths only).
   std::optional<Sampling> sampling = Sampling::Count(101);
+  /// Compute the joint-interpolation baseline (TwoPointResult::baseline); off for callers that
+  /// want lengths only (batches).
+  bool baseline = true;
 };
 
 /// Which back end minimizes the discrete energy.
@@ -82,6 +87,10 @@ struct TwoPointSettings {
   double polish_tolerance = 1e-10;  ///< endpoint residual target for the polish
   bool try_wraparound = true;       ///< consider q1 + 2πk for periodic joints
   TwoPointMethod method = TwoPointMethod::kAuto;
+  /// How widely to look for the shortest geodesic (two_point_search.h).
+  TwoPointSearch search = TwoPointSearch::kMultiStart;
+  /// Seed of the search's random starts (kExhaustive); reported in the result.
+  std::uint64_t search_seed = 1;
 
   Status Validate() const;  ///< names "options.tolerance", ...
 };
@@ -96,10 +105,16 @@ struct SolverProgress {
 };
 using ProgressCallback = std::function<void(const SolverProgress&)>;
 
-/// The caller's hold on a running solve. Both may be empty.
+/// The caller's hold on a running solve. All may be empty.
 struct SolveControl {
   const StopSignal* stop = nullptr;  ///< checked once per iteration and integrator step
-  ProgressCallback progress;         ///< called after every Newton or Ipopt iteration
+  /// Called after every Newton or Ipopt iteration of a local search; a multi-start search
+  /// reports once per round (iteration = iterations so far, objective = the best energy so far).
+  /// Always called on the thread that called Solve().
+  ProgressCallback progress;
+  /// Runs the independent starts of a search; null: all on the calling thread. The answer is the
+  /// same, bit for bit, with any executor.
+  const Executor* executor = nullptr;
 };
 
 enum class TwoPointOutcome {
@@ -155,6 +170,8 @@ struct TwoPointResult {
   std::vector<Sample> samples;
   double duration = 0.0;
   TwoPointTimings timings;
+  /// What the search tried and every distinct geodesic it found (the answer first).
+  TwoPointSearchReport search;
 };
 
 /// A validated two-point problem with its settings, ready to solve. Immutable; Solve() is const

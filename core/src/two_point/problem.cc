@@ -169,6 +169,18 @@ const char* TwoPointOutcomeName(TwoPointOutcome outcome) {
   return "UNKNOWN";
 }
 
+const char* TwoPointSearchName(TwoPointSearch search) {
+  switch (search) {
+    case TwoPointSearch::kLocal:
+      return "local";
+    case TwoPointSearch::kMultiStart:
+      return "multi_start";
+    case TwoPointSearch::kExhaustive:
+      return "exhaustive";
+  }
+  return "unknown";
+}
+
 const char* TwoPointMethodName(TwoPointMethod method) {
   switch (method) {
     case TwoPointMethod::kAuto:

@@ -22,6 +22,7 @@
 #include "two_point/ipopt.h"
 #include "two_point/newton.h"
 #include "two_point/polish.h"
+#include "two_point/search.h"
 
 namespace geodesic {
 namespace {
@@ -379,6 +380,55 @@ bool IsStop(TwoPointOutcome outcome) {
   return outcome == TwoPointOutcome::kCancelled || outcome == TwoPointOutcome::kDeadline;
 }
 
+// The local search: every wrap-around candidate solved from the straight line, and the shortest
+// converged answer kept.
+std::optional<TwoPointResult> SolveLocal(const TargetSolve& solve) {
+  const Metric& metric = solve.metric;
+  const TwoPointProblem& p = solve.problem;
+  const int n = metric.dim();
+  GeometryWorkspace ws;
+  std::optional<TwoPointResult> best;
+  int starts = 0;
+  for (const std::vector<int>& wrap : WrapCandidates(p, solve.settings)) {
+    VectorXd target = p.q1;
+    for (int i = 0; i < n; ++i) target[i] += kTwoPi * wrap[static_cast<size_t>(i)];
+    // A wrapped target must be checked like q1 was: the metric may differ at q1 + 2πk.
+    if (target != p.q1 && !CheckPositiveDefinite(metric, target, "q1", &ws).ok()) continue;
+    const bool best_converged = best && best->outcome == TwoPointOutcome::kConverged;
+    if (best_converged) ++starts;
+    if (best_converged && !MayBeShorter(solve, target, best->length)) continue;
+    ++starts;
+    TwoPointResult r = SolveTarget(solve, target);
+    r.q1_target = target;
+    r.wrap = wrap;
+    const bool better = !best || (r.outcome == TwoPointOutcome::kConverged &&
+                                  (!best_converged || r.length < best->length));
+    const bool stop = IsStop(r.outcome);
+    if (better) best = std::move(r);
+    if (stop) break;
+  }
+  if (!best) return best;
+  TwoPointSearchReport& report = best->search;
+  report.mode = TwoPointSearch::kLocal;
+  report.seed = solve.settings.search_seed;
+  report.starts = starts;
+  report.polished = best->polished ? 1 : 0;
+  if (best->outcome == TwoPointOutcome::kConverged) {
+    FoundGeodesic f;
+    f.length = best->length;
+    f.wrap = best->wrap;
+    f.q1_target = best->q1_target;
+    f.v0 = best->v0;
+    f.verified = best->polish_succeeded;
+    f.endpoint_residual =
+        best->polish_succeeded ? best->endpoint_residual : std::numeric_limits<double>::quiet_NaN();
+    f.start = "straight";
+    report.geodesics.push_back(std::move(f));
+    report.geodesics_found = 1;
+  }
+  return best;
+}
+
 // Samples the converged (or not) answer as the problem asks. A converged answer that cannot be
 // sampled as asked is the caller's error; an unconverged one keeps its outcome (that is the
 // news) and says why it has no samples.
@@ -414,24 +464,22 @@ StatusOr<TwoPointResult> TwoPointSolver::Solve(const SolveControl& control) cons
   }
   const TargetSolve solve{metric, p, settings_, lower, upper, control};
 
-  // Solve every candidate target and keep the shortest converged one.
-  GeometryWorkspace ws;
   std::optional<TwoPointResult> best;
-  for (const std::vector<int>& wrap : WrapCandidates(p, settings_)) {
-    VectorXd target = p.q1;
-    for (int i = 0; i < n; ++i) target[i] += kTwoPi * wrap[static_cast<size_t>(i)];
-    // A wrapped target must be checked like q1 was: the metric may differ at q1 + 2πk.
-    if (target != p.q1 && !CheckPositiveDefinite(metric, target, "q1", &ws).ok()) continue;
-    const bool best_converged = best && best->outcome == TwoPointOutcome::kConverged;
-    if (best_converged && !MayBeShorter(solve, target, best->length)) continue;
-    TwoPointResult r = SolveTarget(solve, target);
-    r.q1_target = target;
-    r.wrap = wrap;
-    const bool better = !best || (r.outcome == TwoPointOutcome::kConverged &&
-                                  (!best_converged || r.length < best->length));
-    const bool stop = IsStop(r.outcome);
-    if (better) best = std::move(r);
-    if (stop) break;
+  if (settings_.search == TwoPointSearch::kLocal) {
+    best = SolveLocal(solve);
+  } else {
+    const internal::SearchInput in{
+        metric,
+        p,
+        settings_,
+        lower,
+        upper,
+        control,
+        [&metric, &lower, &upper](const TwoPointProblem& problem, const TwoPointSettings& settings,
+                                  const VectorXd& target, const SolveControl& c) {
+          return SolveTarget({metric, problem, settings, lower, upper, c}, target);
+        }};
+    best = internal::SearchShortest(in);
   }
   if (!best) {
     return FailedPreconditionError("q1", "the metric is not positive definite at any image of q1");
@@ -443,9 +491,11 @@ StatusOr<TwoPointResult> TwoPointSolver::Solve(const SolveControl& control) cons
   }
   // Enough samples of the baseline path to draw it (the paper's Fig. 3b): under most metrics its
   // end-effector path is curved.
-  StatusOr<BaselineResult> baseline =
-      JointInterpolationBaseline(metric, p.q0, result.q1_target, kBaselineSamples);
-  if (baseline.ok()) result.baseline = std::move(baseline).value();
+  if (p.baseline) {
+    StatusOr<BaselineResult> baseline =
+        JointInterpolationBaseline(metric, p.q0, result.q1_target, kBaselineSamples);
+    if (baseline.ok()) result.baseline = std::move(baseline).value();
+  }
   result.timings.solve_s = Seconds(t_start, Clock::now());
   GEODESIC_RETURN_IF_ERROR(SampleAnswer(metric, p, &result));
   return result;
