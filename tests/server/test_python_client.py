@@ -203,7 +203,8 @@ class PythonClientTest(unittest.TestCase):
                  for b in response.file_descriptor_response.file_descriptor_proto]
         services = [s for f in files if f.package == "geodesic.v1" for s in f.service]
         self.assertEqual([m.name for m in services[0].method],
-                         ["Shoot", "SolveTwoPoint", "EvaluateMetric", "ListRobots"])
+                         ["Shoot", "SolveTwoPoint", "SolveTwoPointBatch", "EvaluateMetric",
+                          "ListRobots"])
 
     def test_9_sigterm_drains_and_exits_zero(self):
         proc = self.server.proc

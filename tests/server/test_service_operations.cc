@@ -90,6 +90,9 @@ void ExpectDeadlineStopsTwoPoint(v1::SolverMethod method, int nodes) {
   for (double q : {2.9, -2.5, 2.0}) request.add_q1(q);
   request.mutable_options()->set_tolerance(1e-14);
   request.mutable_options()->set_method(method);
+  // One descent at the full N: a multi-start search solves its starts at a small N and verifies
+  // them by shooting, which takes milliseconds here.
+  request.mutable_options()->set_search(v1::TWO_POINT_SEARCH_LOCAL);
   request.set_report_progress(true);
   const auto start = Clock::now();
   const auto result = CallTwoPoint(ts.stub.get(), request, /*deadline_s=*/0.5);
@@ -207,8 +210,8 @@ TEST(Reflection, ListsTheServiceAndServesItsDescriptor) {
       found = true;
       std::vector<std::string> methods;
       for (const auto& m : descriptor.service(0).method()) methods.push_back(m.name());
-      EXPECT_EQ(methods, (std::vector<std::string>{"Shoot", "SolveTwoPoint", "EvaluateMetric",
-                                                   "ListRobots"}));
+      EXPECT_EQ(methods, (std::vector<std::string>{"Shoot", "SolveTwoPoint", "SolveTwoPointBatch",
+                                                   "EvaluateMetric", "ListRobots"}));
     }
   }
   EXPECT_TRUE(found);
