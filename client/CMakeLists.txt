@@ -33,6 +33,7 @@ add_executable(geodesic_cli
   main.cc
   channel.cc
   cli_options.cc
+  cmd_batch.cc
   cmd_health.cc
   cmd_metric.cc
   cmd_robots.cc

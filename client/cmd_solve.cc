@@ -36,6 +36,7 @@ struct SolveFlags {
   bool print_request = false;
   std::string progress = "auto";
   std::string method = "auto";
+  std::string search = "multi_start";
   CLI::App* app = nullptr;
 };
 
@@ -242,6 +243,8 @@ int RunSolve(const SolveFlags& f) {
   if (f.no_wraparound) options->set_try_wraparound(false);
   if (f.method == "ipopt") options->set_method(v1::SOLVER_METHOD_IPOPT);
   if (f.method == "newton") options->set_method(v1::SOLVER_METHOD_NEWTON);
+  if (f.search == "local") options->set_search(v1::TWO_POINT_SEARCH_LOCAL);
+  if (f.search == "exhaustive") options->set_search(v1::TWO_POINT_SEARCH_EXHAUSTIVE);
   f.sampling.Fill(app, request.mutable_sampling());
   if (app.count("--metric-speed")) {
     request.mutable_time_scaling()->set_metric_speed(f.metric_speed);
@@ -307,6 +310,11 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
                   "Back end: auto (Newton on the block-tridiagonal Hessian, Ipopt from where a "
                   "joint bound stops it), ipopt, newton")
       ->check(CLI::IsMember({"auto", "ipopt", "newton"}))
+      ->capture_default_str();
+  app->add_option("--search", flags->search,
+                  "Global search for the shortest geodesic: local (one descent per wrap-around "
+                  "candidate, fastest), multi_start, exhaustive (offline)")
+      ->check(CLI::IsMember({"local", "multi_start", "exhaustive"}))
       ->capture_default_str();
   app->add_flag("--no-polish", flags->no_polish,
                 "Skip the Newton-shooting polish (the answer is then the discrete solution, "

@@ -16,6 +16,7 @@ using CommandAction = std::function<int()>;
 
 void AddShootCommand(CLI::App* parent, CommandAction* run);
 void AddSolveCommand(CLI::App* parent, CommandAction* run);
+void AddBatchCommand(CLI::App* parent, CommandAction* run);
 void AddMetricCommand(CLI::App* parent, CommandAction* run);
 void AddRobotsCommand(CLI::App* parent, CommandAction* run);
 void AddHealthCommand(CLI::App* parent, CommandAction* run);

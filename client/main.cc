@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   CommandAction run;
   AddShootCommand(&app, &run);
   AddSolveCommand(&app, &run);
+  AddBatchCommand(&app, &run);
   AddMetricCommand(&app, &run);
   AddRobotsCommand(&app, &run);
   AddHealthCommand(&app, &run);

@@ -3,7 +3,7 @@ if(NOT TARGET geodesic_cli OR NOT TARGET geodesic_server)
   return()
 endif()
 set(_py /usr/bin/python3)
-foreach(suite Formats CaseACsv Json Svg ExitCodes PaperExamples Progress LoadBalancing)
+foreach(suite Formats CaseACsv Json Svg ExitCodes PaperExamples Progress LoadBalancing Batch)
   add_test(NAME client.${suite}
            COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/cli_e2e_test.py $<TARGET_FILE:geodesic_cli>
                    $<TARGET_FILE:geodesic_server> ${suite})

@@ -341,6 +341,56 @@ class Progress(WithServer):
         self.assertIn(b"solving: iteration", b"".join(chunks))
 
 
+class Batch(WithServer):
+    CONFIGS = [(0.1, 0.2), (1.5, -2.0), (3.0, 2.5), (-2.9, 0.4)]
+
+    def write(self, name, text):
+        path = os.path.join(self.tmp.name, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.addCleanup(self.tmp.cleanup)
+        self.configs = self.write("q.csv", "q0,q1\n" + "".join(
+            "%r,%r\n" % q for q in self.CONFIGS))
+
+    def test_distance_matrix_equals_single_solves(self):
+        out = self.cli("batch", "--robot", "planar2r", "--metric", "kinetic", "--configs",
+                       self.configs, "--format", "csv").stdout
+        rows = list(csv.DictReader(io.StringIO(out)))
+        self.assertEqual(sorted(int(r["index"]) for r in rows), list(range(6)))
+        for r in rows:
+            i, j = int(r["i"]), int(r["j"])
+            self.assertLess(i, j)
+            self.assertEqual(r["outcome"], "CONVERGED")
+            single = self.cli("solve", "--robot", "planar2r", "--metric", "kinetic", "--q0",
+                              "%r,%r" % self.CONFIGS[i], "--q1", "%r,%r" % self.CONFIGS[j],
+                              "--format", "json").stdout.splitlines()[-1]
+            self.assertEqual(float(r["length"]), json.loads(single)["summary"]["length"])
+
+    def test_bad_pair_fails_alone_naming_its_field(self):
+        pairs = self.write("p.csv", "0,1\n2,9\n1,0\n")
+        r = self.cli("batch", "--robot", "planar2r", "--metric", "kinetic", "--configs",
+                     self.configs, "--pairs", pairs, "--format", "csv", expect=EXIT_NOT_CONVERGED)
+        rows = {int(row["index"]): row for row in csv.DictReader(io.StringIO(r.stdout))}
+        self.assertEqual(sorted(rows), [0, 1, 2])
+        self.assertEqual(rows[1]["outcome"], "ERROR")
+        self.assertEqual(rows[1]["error_code"], "INVALID_ARGUMENT")
+        self.assertEqual(rows[1]["error_field"], "pairs[1].j")
+        self.assertAlmostEqual(float(rows[0]["length"]), float(rows[2]["length"]), delta=1e-10)
+
+    def test_knn_and_json(self):
+        out = self.cli("batch", "--robot", "planar2r", "--metric", "kinetic", "--configs",
+                       self.configs, "--knn", "2", "--search", "local", "--format",
+                       "json").stdout
+        messages = [json.loads(line) for line in out.splitlines()]
+        self.assertIn("summary", messages[-1])
+        items = [it for m in messages[:-1] for it in m["items"]["items"]]
+        self.assertEqual(sorted(int(it["index"]) for it in items), list(range(8)))
+
+
 class LoadBalancing(unittest.TestCase):
     def test_requests_spread_round_robin_over_a_list_of_servers(self):
         servers = [Server() for _ in range(3)]
