@@ -59,6 +59,12 @@ int Run(int argc, char** argv) {
   app.add_option("--batch-size", limits.default_batch_size,
                  "Samples per streamed message when the request leaves batch_size at 0")
       ->envname("GEODESIC_BATCH_SIZE");
+  app.add_option("--max-batch-items", limits.max_batch_items,
+                 "Cap on items (pairs) of one SolveTwoPointBatch request or chunk")
+      ->envname("GEODESIC_MAX_BATCH_ITEMS");
+  app.add_option("--max-batch-configurations", limits.max_batch_configurations,
+                 "Cap on configurations of one SolveTwoPointBatch request")
+      ->envname("GEODESIC_MAX_BATCH_CONFIGURATIONS");
   app.add_option("--max-solve-seconds", limits.max_solve_seconds,
                  "Server-side time limit of one solve, seconds (client deadlines may be shorter)")
       ->envname("GEODESIC_MAX_SOLVE_SECONDS");

@@ -1,5 +1,6 @@
 #include "server.h"
 
+#include <limits>
 #include <mutex>
 
 #include <fmt/format.h>
@@ -38,6 +39,15 @@ Status ServiceLimits::Validate() const {
     return InvalidArgumentError("max_concurrent_solves", "must be >= 1");
   }
   if (!(max_solve_seconds > 0)) return InvalidArgumentError("max_solve_seconds", "must be > 0");
+  // A batch's items are indexed by int in the executor.
+  constexpr long kMaxItems = std::numeric_limits<int>::max();
+  if (max_batch_items < 1 || max_batch_items > kMaxItems) {
+    return InvalidArgumentError(
+        "max_batch_items", fmt::format("must be in [1, {}], got {}", kMaxItems, max_batch_items));
+  }
+  if (max_batch_configurations < 2) {
+    return InvalidArgumentError("max_batch_configurations", "must be >= 2");
+  }
   return OkStatus();
 }
 
