@@ -2,8 +2,10 @@
 // fails alone naming its field, the per-request caps refuse an oversize batch, and cancelling a
 // batch stops its work.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -140,6 +142,44 @@ TEST(BatchRpc, DistanceMatrixEqualsSingleCalls) {
       EXPECT_EQ(item.search().starts(), single.search().starts());
     }
   }
+}
+
+// The distance-matrix check at a test-suite size: 20 configurations, 190 items, each
+// equal to its single call bit for bit, and the matrix symmetric (the reversed pairs, sent as
+// explicit pairs, give the same lengths to 1e-10).
+TEST(BatchRpc, TwentyConfigurationMatrixEqualsSinglesAndIsSymmetric) {
+  TestServer ts;
+  const auto configs = RandomConfigurations(20, 2, 2026);
+  const int n = static_cast<int>(configs.size());
+  const auto forward = CallBatch(ts.stub.get(), Kinetic2RBatch(configs));
+  ASSERT_TRUE(forward.status.ok()) << forward.status.error_message();
+  const auto items = Items(forward);
+  ASSERT_EQ(static_cast<int>(items.size()), n * (n - 1) / 2);
+  v1::SolveTwoPointBatchRequest reversed = Kinetic2RBatch(configs);
+  for (const auto& [index, item] : items) {
+    v1::ConfigurationPair* p = reversed.add_pairs();
+    p->set_i(item.j());
+    p->set_j(item.i());
+  }
+  const auto backward = CallBatch(ts.stub.get(), reversed);
+  ASSERT_TRUE(backward.status.ok()) << backward.status.error_message();
+  const auto back = Items(backward);
+  ASSERT_EQ(back.size(), items.size());
+  long k = 0;
+  double worst = 0.0;
+  for (const auto& [index, item] : items) {
+    SCOPED_TRACE("item " + std::to_string(index));
+    ASSERT_EQ(item.outcome(), v1::TWO_POINT_OUTCOME_CONVERGED);
+    const v1::BatchItem& r = back.at(k++);
+    ASSERT_EQ(r.outcome(), v1::TWO_POINT_OUTCOME_CONVERGED);
+    worst = std::max(worst, std::abs(r.length() - item.length()) / item.length());
+    EXPECT_NEAR(r.length(), item.length(), 1e-10 * item.length());
+    const v1::TwoPointSummary single =
+        SingleSolve(ts.stub.get(), configs[static_cast<size_t>(item.i())],
+                    configs[static_cast<size_t>(item.j())]);
+    EXPECT_EQ(item.length(), single.length());
+  }
+  std::printf("20-configuration matrix: worst relative asymmetry %.2g\n", worst);
 }
 
 TEST(BatchRpc, ExplicitPairsAreSymmetricAndMayBeSampled) {
