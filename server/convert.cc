@@ -345,6 +345,9 @@ StatusOr<std::pair<int, int>> BatchInput::ItemAt(long index) const {
     case Items::kNearest: {
       const int i = static_cast<int>(index / knn), r = static_cast<int>(index % knn);
       const std::vector<int>& near = nearest[static_cast<size_t>(i)];
+      // A bad configuration has no neighbours: its items fail on its own field, named by
+      // SolverFor ("configurations[2].q[1]: is NaN").
+      if (!valid[static_cast<size_t>(i)]) return std::pair<int, int>{i, i};
       if (r >= static_cast<int>(near.size())) {
         return InvalidArgumentError(
             "knn", fmt::format("configuration {} has only {} valid neighbours", i, near.size()));
@@ -429,7 +432,8 @@ StatusOr<BatchInput> BatchFromProto(const v1::SolveTwoPointBatchRequest& request
     in.knn = request.knn();
     in.total = static_cast<long>(n) * in.knn;
     // Valid configurations only can be neighbours (an invalid one fails its own items).
-    std::vector<bool> valid(static_cast<size_t>(n));
+    std::vector<bool>& valid = in.valid;
+    valid.resize(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) {
       const VectorXd& q = in.configurations[static_cast<size_t>(i)];
       valid[static_cast<size_t>(i)] = q.size() == robot.dof() && q.allFinite();

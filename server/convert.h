@@ -63,6 +63,7 @@ struct BatchInput {
   Items items = Items::kAllPairs;
   std::vector<std::pair<int, int>> pairs;  ///< kPairs
   std::vector<std::vector<int>> nearest;   ///< kNearest: per configuration, knn indices
+  std::vector<bool> valid;                 ///< kNearest: the configuration has dof finite entries
   int knn = 0;
   long total = 0;             ///< items in the whole list
   long first = 0, count = 0;  ///< the chunk of this request

@@ -246,6 +246,23 @@ TEST(BatchRpc, BadItemFailsAloneNamingItsField) {
   expect_error(1, "configurations[2].q[1]");
   expect_error(2, "configurations[3].q");
   expect_error(3, "pairs[3].j");
+
+  // Nearest neighbours: the bad configurations' items fail on their fields, the rest are solved
+  // among the good ones.
+  request.clear_pairs();
+  request.set_knn(1);
+  const auto knn = CallBatch(ts.stub.get(), request);
+  ASSERT_TRUE(knn.status.ok()) << knn.status.error_message();
+  const auto near = Items(knn);
+  ASSERT_EQ(near.size(), 4u);
+  for (long k : {0L, 1L}) {
+    EXPECT_FALSE(near.at(k).has_error()) << near.at(k).error().message();
+    EXPECT_EQ(near.at(k).j(), 1 - k) << "the only other good configuration";
+  }
+  ASSERT_TRUE(near.at(2).has_error());
+  EXPECT_EQ(near.at(2).error().field(), "configurations[2].q[1]");
+  ASSERT_TRUE(near.at(3).has_error());
+  EXPECT_EQ(near.at(3).error().field(), "configurations[3].q");
 }
 
 TEST(BatchRpc, OversizeBatchIsRefused) {
