@@ -1,10 +1,16 @@
 // `geodesic batch`: many two-point geodesics in one SolveTwoPointBatch call (pairs of a
 // configuration list, all pairs of it, or each configuration to its k nearest).
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "commands.h"
@@ -27,6 +33,7 @@ struct BatchFlags {
   int nodes = 64;
   std::string search = "multi_start";
   long first_item = 0, item_count = 0;
+  int chunks = 1;
   bool print_request = false;
 };
 
@@ -140,6 +147,52 @@ void WriteItem(const v1::BatchItem& item, OutputFormat format, std::ostream& out
   }
 }
 
+// Items in the whole list of `request` (as the server counts them).
+long TotalItems(const v1::SolveTwoPointBatchRequest& request) {
+  const long n = request.configurations_size();
+  if (request.pairs_size() > 0) return request.pairs_size();
+  if (request.knn() > 0) return n * request.knn();
+  return n * (n - 1) / 2;
+}
+
+// One chunk's call: its items are written under `out_mutex` as they arrive.
+struct ChunkResult {
+  grpc::Status status;
+  bool have_summary = false;
+  v1::BatchSummary summary;
+  std::string peer;
+  long bad_items = 0;
+};
+
+ChunkResult RunChunk(const BatchFlags& f, const v1::SolveTwoPointBatchRequest& request,
+                     v1::GeodesicService::Stub& stub, std::mutex* out_mutex) {
+  ChunkResult result;
+  grpc::ClientContext context;
+  PrepareContext(f.connection, &context);
+  auto reader = stub.SolveTwoPointBatch(&context, request);
+  const OutputFormat format = f.connection.format;
+  std::ostream& out = std::cout;
+  v1::SolveTwoPointBatchResponse response;
+  while (reader->Read(&response)) {
+    std::lock_guard<std::mutex> lock(*out_mutex);
+    if (format == OutputFormat::kJson) out << ToJsonLine(response) << '\n';
+    if (response.has_summary()) {
+      result.have_summary = true;
+      result.summary = response.summary();
+      continue;
+    }
+    for (const v1::BatchItem& item : response.items().items()) {
+      if (item.has_error() || item.outcome() != v1::TWO_POINT_OUTCOME_CONVERGED) {
+        ++result.bad_items;
+      }
+      if (format != OutputFormat::kJson) WriteItem(item, format, out);
+    }
+  }
+  result.status = reader->Finish();
+  result.peer = context.peer();
+  return result;
+}
+
 int RunBatch(const BatchFlags& f) {
   v1::SolveTwoPointBatchRequest request;
   std::string error;
@@ -147,51 +200,88 @@ int RunBatch(const BatchFlags& f) {
     std::cerr << "error: " << error << "\nRun with --help for usage.\n";
     return kExitUsage;
   }
+  // --chunks: the item range split into contiguous chunks, sent at once over the channel (with
+  // several servers its round-robin policy spreads them); indices stay those of the whole list.
+  const long first = f.first_item;
+  const long total = TotalItems(request);
+  const long end = f.item_count > 0 ? std::min(total, first + f.item_count) : total;
+  std::vector<v1::SolveTwoPointBatchRequest> chunks;
+  const long span = std::max(0L, end - first);
+  const long count = std::max(1L, std::min<long>(f.chunks, span));
+  for (long c = 0; c < count; ++c) {
+    v1::SolveTwoPointBatchRequest chunk = request;
+    const long from = first + span * c / count, to = first + span * (c + 1) / count;
+    if (count > 1 && to == from) continue;
+    chunk.set_first_item(from);
+    chunk.set_item_count(count > 1 ? to - from : f.item_count);
+    chunks.push_back(std::move(chunk));
+  }
   if (f.print_request) {
-    std::cout << ToJsonLine(request) << '\n';
+    for (const auto& chunk : chunks) std::cout << ToJsonLine(chunk) << '\n';
     return kExitOk;
   }
   int exit_code = kExitOk;
   std::shared_ptr<grpc::Channel> channel = Connect(f.connection, &exit_code);
   if (!channel) return exit_code;
   std::unique_ptr<v1::GeodesicService::Stub> stub = v1::GeodesicService::NewStub(channel);
-  grpc::ClientContext context;
-  PrepareContext(f.connection, &context);
-  auto reader = stub->SolveTwoPointBatch(&context, request);
   const OutputFormat format = f.connection.format;
   std::ostream& out = std::cout;
   if (format == OutputFormat::kCsv) {
     out << "index,i,j,outcome,length,energy,wrap,error_code,error_field,error_message\n";
   }
-  v1::SolveTwoPointBatchResponse response;
-  bool have_summary = false;
+  std::mutex out_mutex;
+  std::vector<ChunkResult> results(chunks.size());
+  // One worker per server entry, each sending its next chunk when the last one is done; a busy
+  // server (RESOURCE_EXHAUSTED, answered before any item) is retried with backoff.
+  const long server_entries =
+      1 + std::count(f.connection.server.begin(), f.connection.server.end(), ',');
+  const size_t workers = std::min(chunks.size(), static_cast<size_t>(server_entries));
+  std::atomic<size_t> next{0};
+  std::vector<std::thread> threads;
+  for (size_t w = 0; w < workers; ++w) {
+    threads.emplace_back([&] {
+      for (size_t c = next++; c < chunks.size(); c = next++) {
+        for (int attempt = 0;; ++attempt) {
+          results[c] = RunChunk(f, chunks[c], *stub, &out_mutex);
+          if (results[c].status.error_code() != grpc::StatusCode::RESOURCE_EXHAUSTED ||
+              attempt >= 8) {
+            break;
+          }
+          std::this_thread::sleep_for(std::chrono::milliseconds(20 << attempt));
+        }
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
   long bad_items = 0;
   v1::BatchSummary summary;
-  while (reader->Read(&response)) {
-    if (format == OutputFormat::kJson) out << ToJsonLine(response) << '\n';
-    if (response.has_summary()) {
-      have_summary = true;
-      summary = response.summary();
-      continue;
+  std::set<std::string> peers;
+  for (const ChunkResult& r : results) {
+    RequestResult failed;
+    if (!StreamSucceeded(r.status, r.have_summary, "SolveTwoPointBatch", false, &failed)) {
+      return failed.exit_code;
     }
-    for (const v1::BatchItem& item : response.items().items()) {
-      if (item.has_error() || item.outcome() != v1::TWO_POINT_OUTCOME_CONVERGED) ++bad_items;
-      if (format != OutputFormat::kJson) WriteItem(item, format, out);
-    }
-  }
-  const grpc::Status status = reader->Finish();
-  RequestResult result;
-  if (!StreamSucceeded(status, have_summary, "SolveTwoPointBatch", false, &result)) {
-    return result.exit_code;
+    bad_items += r.bad_items;
+    summary.set_items_total(summary.items_total() + r.summary.items_total());
+    summary.set_items_converged(summary.items_converged() + r.summary.items_converged());
+    summary.set_items_not_converged(summary.items_not_converged() +
+                                    r.summary.items_not_converged());
+    summary.set_items_failed(summary.items_failed() + r.summary.items_failed());
+    summary.set_max_parallelism(std::max(summary.max_parallelism(), r.summary.max_parallelism()));
+    summary.set_server_seconds(std::max(summary.server_seconds(), r.summary.server_seconds()));
+    peers.insert(r.peer);
   }
   if (format == OutputFormat::kTable) {
+    std::string servers;
+    for (const std::string& p : peers) servers += (servers.empty() ? "" : " ") + p;
     WriteSummary({{"items", std::to_string(summary.items_total())},
                   {"converged", std::to_string(summary.items_converged())},
                   {"not converged", std::to_string(summary.items_not_converged())},
                   {"failed", std::to_string(summary.items_failed())},
-                  {"parallelism", std::to_string(summary.max_parallelism())},
-                  {"server time", FormatNumber(summary.server_seconds(), 4) + " s"},
-                  {"server", context.peer()}},
+                  {"chunks", std::to_string(chunks.size())},
+                  {"parallelism", std::to_string(summary.max_parallelism()) + " (per chunk)"},
+                  {"server time", FormatNumber(summary.server_seconds(), 4) + " s (slowest chunk)"},
+                  {"servers", servers}},
                  out);
   }
   return bad_items > 0 ? kExitNotConverged : kExitOk;
@@ -232,8 +322,15 @@ void AddBatchCommand(CLI::App* parent, CommandAction* run) {
       ->check(CLI::NonNegativeNumber);
   app->add_option("--item-count", flags->item_count, "A chunk of the item list: its size (0: all)")
       ->check(CLI::NonNegativeNumber);
+  app->add_option(
+         "--chunks", flags->chunks,
+         "Split the items into this many contiguous chunks, sent one at a time per --server "
+         "entry (the round-robin channel spreads them over the servers)")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
   app->add_flag("--print-request", flags->print_request,
-                "Print the request as protobuf canonical JSON and exit without sending it");
+                "Print the request (one per chunk) as protobuf canonical JSON and exit without "
+                "sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunBatch(*flags); }; });
 }
 

@@ -417,6 +417,30 @@ class LoadBalancing(unittest.TestCase):
             for s in servers:
                 s.stop()
 
+    def test_batch_chunks_spread_over_servers(self):
+        servers = [Server() for _ in range(2)]
+        try:
+            with tempfile.TemporaryDirectory() as tmp:
+                configs = os.path.join(tmp, "q.csv")
+                with open(configs, "w") as f:
+                    for k in range(12):
+                        f.write("%r,%r\n" % (0.5 * k - 3.0, 2.9 - 0.45 * k))
+                target = ",".join(s.address for s in servers)
+                args = ["batch", "--server", target, "--robot", "planar2r", "--metric",
+                        "kinetic", "--configs", configs, "--search", "local", "--chunks", "8"]
+                r = run(*args, "--format", "csv")
+                self.assertEqual(r.returncode, 0, r.stderr)
+                rows = list(csv.DictReader(io.StringIO(r.stdout)))
+                self.assertEqual(sorted(int(row["index"]) for row in rows), list(range(66)))
+                r = run(*args)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                line = [l for l in r.stdout.splitlines() if l.startswith("servers:")][0]
+                for s in servers:
+                    self.assertIn(s.address, line)
+        finally:
+            for s in servers:
+                s.stop()
+
     def test_malformed_target_is_usage_error(self):
         r = run("health", "--server", "127.0.0.1:1,nonsense")
         self.assertEqual(r.returncode, EXIT_USAGE)
