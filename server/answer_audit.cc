@@ -22,6 +22,17 @@ bool Allowed(const Message& parent, const FieldDescriptor& field, double value) 
     }
     return false;
   }
+  // The search report: no bound (NaN) or every image searched (+Infinity); an unverified
+  // geodesic has no residual (NaN).
+  if (type == "geodesic.v1.SearchReport") {
+    return field.name() == "missed_lower_bound" && (std::isnan(value) || value > 0);
+  }
+  if (type == "geodesic.v1.FoundGeodesic") {
+    return field.name() == "endpoint_residual" && std::isnan(value);
+  }
+  if (type == "geodesic.v1.BatchItem") {
+    return field.name() == "endpoint_residual" && std::isnan(value);
+  }
   if (type != "geodesic.v1.TwoPointSummary" || !std::isnan(value)) return false;
   if (field.name() == "discretization_error") return true;
   if (field.name() == "endpoint_residual") {

@@ -1,6 +1,7 @@
 #include "server.h"
 
 #include <condition_variable>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -61,6 +62,15 @@ Status ServiceLimits::Validate() const {
   }
   if (!(write_timeout_seconds >= 0.01 && write_timeout_seconds <= 86400)) {
     return InvalidArgumentError("write_timeout_seconds", "must be in [0.01, 86400]");
+  }
+  // A batch's items are indexed by int in the executor.
+  constexpr long kMaxItems = std::numeric_limits<int>::max();
+  if (max_batch_items < 1 || max_batch_items > kMaxItems) {
+    return InvalidArgumentError(
+        "max_batch_items", fmt::format("must be in [1, {}], got {}", kMaxItems, max_batch_items));
+  }
+  if (max_batch_configurations < 2) {
+    return InvalidArgumentError("max_batch_configurations", "must be >= 2");
   }
   return OkStatus();
 }

@@ -19,6 +19,7 @@
 #include "geodesic/v1/geodesic.grpc.pb.h"
 #include "peer_limits.h"
 #include "service_limits.h"
+#include "slot_lender.h"
 #include "write_guard.h"
 
 namespace geodesic::server {
@@ -35,6 +36,9 @@ class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Servic
                      grpc::ServerWriter<v1::ShootResponse>* writer) override;
   grpc::Status SolveTwoPoint(grpc::ServerContext* context, const v1::SolveTwoPointRequest* request,
                              grpc::ServerWriter<v1::SolveTwoPointResponse>* writer) override;
+  grpc::Status SolveTwoPointBatch(
+      grpc::ServerContext* context, const v1::SolveTwoPointBatchRequest* request,
+      grpc::ServerWriter<v1::SolveTwoPointBatchResponse>* writer) override;
   grpc::Status EvaluateMetric(grpc::ServerContext* context,
                               const v1::EvaluateMetricRequest* request,
                               v1::EvaluateMetricResponse* response) override;
@@ -60,6 +64,10 @@ class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Servic
 
   /// Calls need this bearer token (null: none needed). Set before the server starts.
   void set_authenticator(std::shared_ptr<TokenAuthenticator> auth) { auth_ = std::move(auth); }
+  /// Batch items whose solve was started since start (a stopped batch starts no more).
+  long batch_items_started() const { return batch_items_started_.load(); }
+  /// Lends idle solve slots to the starts of a search and the items of a batch.
+  const SlotLender& lender() const { return lender_; }
 
  private:
   class SolveSlot;
@@ -96,6 +104,8 @@ class GeodesicServiceImpl final : public ::geodesic::v1::GeodesicService::Servic
   std::set<StopPolicy*> stops_;
   bool stopping_ = false;
   std::shared_ptr<TokenAuthenticator> auth_;
+  std::atomic<long> batch_items_started_{0};
+  SlotLender lender_;  // after in_flight_, which it reads
 };
 
 }  // namespace geodesic::server

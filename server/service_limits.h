@@ -37,6 +37,8 @@ struct ServiceLimits {
   int SolvesPerPeer() const {
     return max_solves_per_peer > 0 ? max_solves_per_peer : (max_concurrent_solves + 1) / 2;
   }
+  long max_batch_items = 1'000'000;       ///< items of one SolveTwoPointBatch request (or chunk)
+  int max_batch_configurations = 20'000;  ///< configurations of one SolveTwoPointBatch request
 
   /// Names the offending field ("max_nodes") in flag terms.
   Status Validate() const;

@@ -29,10 +29,24 @@ void OutputReservation::Release(std::int64_t bytes) {
   budget_->Release(n);
 }
 
+namespace {
+
+// Per sample: t, speed_sq (9 bytes each), q, qd and qdd packed (8 per entry + 3 of tag and
+// length each), ee (3 × 9 + 2), the sample's own tag and length (<= 4); generous rounding up.
+std::int64_t SampleBytes(int dof) { return 24 * std::int64_t{dof} + 80; }
+
+}  // namespace
+
+std::int64_t EstimateBatchMessageBytes(std::int64_t items, std::int64_t samples_per_item, int dof) {
+  // Per item: the fixed fields and an error or outcome message (4 KiB), v0 and wrap, and a
+  // search report of at most 16 geodesics (length, wrap, v0, residual, start).
+  const std::int64_t per_item = 4096 + 24 * std::int64_t{dof} + 16 * (24 * std::int64_t{dof} + 96) +
+                                samples_per_item * SampleBytes(dof);
+  return items * per_item + 64;
+}
+
 std::int64_t EstimateAnswerBytes(std::int64_t samples, int dof) {
-  // Per sample: t, speed_sq (9 bytes each), q and qd packed (8 per entry + 3 of tag and length
-  // each), ee (3 × 9 + 2), the sample's own tag and length (<= 4); generous rounding up.
-  const std::int64_t per_sample = 16 * std::int64_t{dof} + 64;
+  const std::int64_t per_sample = SampleBytes(dof);
   // The summary: fixed fields, message, v0/q1_target/wrap and a 101-sample baseline.
   const std::int64_t summary = 16 * 1024 + 101 * (8 * std::int64_t{dof} + 48);
   return samples * per_sample + summary;

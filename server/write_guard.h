@@ -59,6 +59,10 @@ class OutputReservation {
 /// summary (a 101-sample baseline included).
 std::int64_t EstimateAnswerBytes(std::int64_t samples, int dof);
 
+/// Upper estimate of one SolveTwoPointBatch message of `items` items, each with its search
+/// report and `samples_per_item` samples of `dof` joints.
+std::int64_t EstimateBatchMessageBytes(std::int64_t items, std::int64_t samples_per_item, int dof);
+
 /// Ends calls whose pending Write the client has not taken within `timeout`. One thread for the
 /// whole server; Arm/Disarm around each Write. Thread-safe.
 class WriteWatchdog {

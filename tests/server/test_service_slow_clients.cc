@@ -176,14 +176,14 @@ TEST(SlowClients, OutputBudgetBoundsWhatWaitsOnReaders) {
   ServiceLimits limits;
   limits.max_concurrent_solves = 8;
   limits.max_solves_per_peer = 8;
-  limits.max_stream_output_bytes = 12L << 20;
-  limits.max_pending_output_bytes = 20L << 20;  // two 9.6 MB answers
+  limits.max_stream_output_bytes = 16L << 20;
+  limits.max_pending_output_bytes = 28L << 20;  // two 12.8 MB answers (q, qd, qdd per sample)
   TestServer ts(limits);
   GeodesicServiceImpl& service = ts.server->service();
   NonReader a(ts.server->port(), BigAnswerShoot());
   NonReader b(ts.server->port(), BigAnswerShoot());
   ASSERT_TRUE(WaitFor(30, [&] { return service.streams_open() == 2; }));
-  EXPECT_GT(service.output_bytes_pending(), 18L << 20);
+  EXPECT_GT(service.output_bytes_pending(), 24L << 20);
   const auto third = CallShoot(ts.stub.get(), BigAnswerShoot());
   EXPECT_EQ(third.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_NE(third.status.error_message().find("answer buffers"), std::string::npos)
