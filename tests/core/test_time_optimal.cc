@@ -290,22 +290,44 @@ TEST(TimeOptimalLimits, SevenJointPathIsWithinLimitsOnADenseResampling) {
   }
 }
 
+// The optimum checked at grid points only (limits_between_grid_points = false) exceeds the
+// limits between them at second order; the default answer does not exceed them, and pays for
+// that with a duration above the grid-only optimum by a second-order amount as well.
 TEST(TimeOptimalLimits, ExcessBetweenGridPointsIsSecondOrder) {
   const auto path = testing::RandomTrigPath(7, 3, 7);
   const KinematicLimits limits = WithoutJerk(SevenJointLimits());
   const std::vector<int> sizes = {100, 200, 400, 800};
-  std::vector<double> excess;
+  std::vector<double> excess, price;
   for (int N : sizes) {
-    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(N));
-    ASSERT_THAT(r, IsOk());
-    const DenseExcess e = CheckDense(*path, limits, *r, BoundsBetweenGridPoints(*path, *r));
+    TimeOptimalOptions grid_only = Options(N);
+    grid_only.limits_between_grid_points = false;
+    const StatusOr<TimeOptimalTrajectory> g = TimeOptimalScaling(path, limits, grid_only);
+    ASSERT_THAT(g, IsOk());
+    ASSERT_EQ(g->outcome, TimeOptimalOutcome::kOptimal) << g->message;
+    EXPECT_EQ(g->duration, g->grid_duration);
+    EXPECT_EQ(g->dense_passes, 0);
+    const DenseExcess e = CheckDense(*path, limits, *g, BoundsBetweenGridPoints(*path, *g));
     excess.push_back(std::max(e.velocity, e.acceleration));
     ASSERT_GT(excess.back(), 0.0) << "no excess to measure at N = " << N;
-    std::cout << "N=" << N << " excess " << excess.back() << "\n";
+
+    const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(N));
+    ASSERT_THAT(r, IsOk());
+    ASSERT_EQ(r->outcome, TimeOptimalOutcome::kOptimal) << r->message;
+    EXPECT_EQ(r->grid_duration, g->duration);
+    const DenseExcess d = CheckDense(*path, limits, *r, BoundsBetweenGridPoints(*path, *r));
+    EXPECT_LE(std::max(d.velocity, d.acceleration), 1e-9);
+    price.push_back(r->duration / r->grid_duration - 1.0);
+    ASSERT_GT(price.back(), 0.0);
+    std::cout << "N=" << N << " grid-only excess " << excess.back()
+              << "; within limits: " << r->message << "; dense excess "
+              << std::max(d.velocity, d.acceleration) << "\n";
   }
   const double order = FitOrder(sizes, excess);
-  std::cout << "observed order of the excess: " << order << "\n";
+  const double price_order = FitOrder(sizes, price);
+  std::cout << "observed order of the excess: " << order << ", of the price " << price_order
+            << "\n";
   EXPECT_NEAR(order, 2.0, 0.3);
+  EXPECT_GT(price_order, 1.7);
 }
 
 // Random problems (seeded): every answer is a trajectory within the limits (to the stated
@@ -346,7 +368,12 @@ TEST(TimeOptimalFuzz, RandomProblemsAreWithinLimitsOrReported) {
       EXPECT_GE(r->jerk_slowdown, 1.0 - 1e-12);
     } else {
       EXPECT_LE(WorstGridPointRatio(*path, limits, *r), 1.0 + 1e-9) << r->message;
-      EXPECT_TRUE(CheckDense(*path, limits, *r, BoundsBetweenGridPoints(*path, *r)).within_bounds);
+      const DenseExcess e = CheckDense(*path, limits, *r, BoundsBetweenGridPoints(*path, *r));
+      EXPECT_TRUE(e.within_bounds);
+      EXPECT_LE(std::max(e.velocity, e.acceleration), 1e-9) << r->message;
+      EXPECT_LE(r->peaks.velocity, 1.0 + 1e-9) << r->message;
+      EXPECT_LE(r->peaks.acceleration, 1.0 + 1e-9) << r->message;
+      EXPECT_GE(r->duration, r->grid_duration);
     }
     const StatusOr<std::vector<TimeOptimalSample>> samples = r->Sample(Sampling::Count(201));
     ASSERT_THAT(samples, IsOk());

@@ -14,10 +14,10 @@
 
 #include <gtest/gtest.h>
 
-#include "timing/stage_lp.h"
 #include "core/test_util.h"
 #include "core/time_optimal_test_util.h"
 #include "geodesic/time_optimal.h"
+#include "timing/stage_lp.h"
 
 namespace geodesic {
 namespace {
@@ -213,6 +213,7 @@ Compared Compare(const LatticeCase& c) {
   const int levels = static_cast<int>(c.x_top / out.h) + 1;
   TimeOptimalOptions options;
   options.grid_intervals = c.N;
+  options.limits_between_grid_points = false;  // the discrete problem the lattice solves
   out.exact = TimeOptimalScaling(c.path, c.limits, options);
   KinematicLimits relaxed = c.limits;
   relaxed.max_velocity *= std::sqrt(1.0 + c.eps);

@@ -127,12 +127,14 @@ TEST(TimeOptimalJerk, SevenJointPathIsWithinAllLimits) {
     EXPECT_LE(e.jerk, 1e-9);
     EXPECT_LE(e.jerk_fd, 1e-9);
     EXPECT_LE(e.accel_fd, 1e-9);
-    // The slowdown is against the velocity/acceleration optimum of an independent call.
+    // The slowdown is against the velocity/acceleration optimum of an independent call, checked
+    // at the grid points only (a lower bound on the one kept between them too).
     const StatusOr<TimeOptimalTrajectory> va =
         TimeOptimalScaling(path, testing::WithoutJerk(limits), Options(1000));
     ASSERT_THAT(va, IsOk());
-    EXPECT_EQ(r->optimal_duration, va->duration);
-    EXPECT_NEAR(r->jerk_slowdown, r->duration / va->duration, 1e-15);
+    EXPECT_EQ(r->optimal_duration, va->grid_duration);
+    EXPECT_LE(va->grid_duration, va->duration);
+    EXPECT_NEAR(r->jerk_slowdown, r->duration / va->grid_duration, 1e-15);
     EXPECT_GT(r->jerk_slowdown, 1.0);
   }
 }

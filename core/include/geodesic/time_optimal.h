@@ -72,9 +72,15 @@ struct KinematicLimits {
 ///  - every limit holds to rounding (relative ~1e-12) at every grid point, for both one-sided
 ///    path accelerations;
 ///  - between grid points the time law has constant s̈, so ṡ² is linear in s, and a limited
-///    quantity f can exceed its limit by at most Δs²/8·max|d²f/ds²| (Δs = 1/grid_intervals):
-///    O(Δs²), e.g. ~1e-5 relative at N = 1000 on a 7-joint path with three harmonics; the
-///    result's `peaks` show the excess actually found;
+///    quantity f of the grid-point optimum can exceed its limit by at most Δs²/8·max|d²f/ds²|
+///    (Δs = 1/grid_intervals): O(Δs²), e.g. ~1e-5 relative at N = 1000 on a 7-joint path with
+///    three harmonics. With limits_between_grid_points (the default) every interval is checked
+///    at its ends and max(3, check_points_per_piece) interior points and bounded from above
+///    (timing/interval_check.h); where the bound exceeds a limit, the limits at the interval's
+///    grid points are tightened and the problem solved again (at most 8 passes), and a
+///    rest-to-rest law still over after that gets a uniform time stretch. The answer then keeps
+///    every limit between grid points too (to 1e-10 relative, up to the bound's third-order
+///    error), for O(Δs²) in duration (against grid_duration, the grid-point optimum's);
 ///  - the duration converges at first order, T(Δs) − T* = O(Δs): a piecewise-constant s̈ cannot
 ///    follow an active limit whose s̈ varies along s. On straight joint-space lines the limits do
 ///    not vary and the error is O(Δs²), from the at most 2 grid intervals containing a switch.
@@ -92,6 +98,10 @@ struct TimeOptimalOptions {
   /// Interior points per piece of the time law at which the result's peaks (and, with jerk
   /// limits, the verification) are evaluated, besides every piece boundary; in [0, 64].
   int check_points_per_piece = 3;
+  /// Keep the velocity and acceleration limits between grid points as well (see above); false:
+  /// the optimum of the problem checked at the grid points only (its excess between them is
+  /// reported in `peaks`). Without jerk limits only; jerk-limited laws have their own check.
+  bool limits_between_grid_points = true;
   /// Cancellation and deadline, checked every 4096 grid points, stages and pieces and at every
   /// jerk refinement pass (~2 ms apart at most for n = 7); a stop is the outcome kCancelled or
   /// kDeadline, without a trajectory. Not owned; may be null.
@@ -189,10 +199,19 @@ struct TimeOptimalTrajectory {
   /// point). NaN without a trajectory.
   double duration = std::numeric_limits<double>::quiet_NaN();
   /// Duration of the velocity/acceleration optimum on the same grid (= duration unless jerk
-  /// limited). NaN when that problem is infeasible.
+  /// limited). With jerk limits: of the optimum checked at the grid points only (= grid_duration,
+  /// a lower bound, so that jerk_slowdown does not understate the cost of the jerk limits). NaN
+  /// when that problem is infeasible.
   double optimal_duration = std::numeric_limits<double>::quiet_NaN();
   /// duration / optimal_duration: 1 without jerk limits (and for a zero-length path), >= 1 with.
   double jerk_slowdown = std::numeric_limits<double>::quiet_NaN();
+  /// Duration of the optimum of the problem checked at the grid points only (before the
+  /// tightening between grid points; see TimeOptimalOptions): duration / grid_duration >= 1 is
+  /// the price of the guarantee between grid points (1 when nothing exceeded). NaN when that
+  /// problem is infeasible.
+  double grid_duration = std::numeric_limits<double>::quiet_NaN();
+  /// Velocity/acceleration optimum: the tightening passes used (0 when no interval exceeded).
+  int dense_passes = 0;
 
   /// The s-grid s_k = k/N (N + 1 entries) and, on it, the velocity/acceleration optimum: ṡ at s_k
   /// (N + 1 entries, 1/s) and its constant s̈ on [s_k, s_{k+1}] (N entries, 1/s²). For jerk-limited
@@ -208,8 +227,10 @@ struct TimeOptimalTrajectory {
   PeakRatios peaks;  ///< of the delivered trajectory
 
   /// Jerk limits only: the moving-average window τ (s) of the path acceleration (0 otherwise),
-  /// the refinement passes used, the factor β <= 1 on the acceleration limits of the filtered
-  /// optimum (1 otherwise), and the final uniform time stretch λ >= 1 (1 otherwise).
+  /// the refinement passes used and the factor β <= 1 on the acceleration limits of the filtered
+  /// optimum (1 otherwise). time_stretch: the final uniform stretch λ >= 1 of a rest-to-rest law
+  /// (with jerk limits, or without when an interval is still over a limit after the tightening
+  /// passes); 1 otherwise.
   double filter_window = 0.0;
   int jerk_iterations = 0;
   double acceleration_scale = 1.0;
@@ -269,7 +290,9 @@ struct TimeOptimalTrajectory {
 /// trajectory.
 ///
 /// Cost: O(N·n) time and memory: N + 1 path evaluations for the grid and N·check_points_per_piece
-/// for the check; 0.44 ms for n = 7, N = 1000 on one core (tests/bench/bench_time_optimal.cc).
+/// for the check (at least 3N with limits_between_grid_points), plus one reachability solve per
+/// tightening pass; 0.44 ms for n = 7, N = 1000 on one core before the tightening was added
+/// (tests/bench/bench_time_optimal.cc; not re-measured since).
 /// With jerk limits, each refinement pass costs about as much again plus ~4N path evaluations
 /// (with q'''); typically 10–25 passes. Thread-safe; no shared state.
 StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,

@@ -11,6 +11,7 @@
 
 #include "common/format.h"
 #include "timing/check.h"
+#include "timing/interval_check.h"
 #include "timing/jerk_filter.h"
 #include "timing/path_eval.h"
 #include "timing/reachability.h"
@@ -261,6 +262,141 @@ StatusOr<std::vector<TimeOptimalSample>> TimeOptimalTrajectory::Sample(
   return SampleAt(sampling.Times(duration));
 }
 
+namespace {
+
+constexpr int kMaxDensePasses = 8;
+constexpr int kMinDensePoints = 3;
+
+Status TooSmall() {
+  return InvalidArgumentError("max_acceleration",
+                              "too small for this path: the duration is not finite in double "
+                              "precision");
+}
+
+// Peaks and active constraints of the refined optimum from its interval checks. The time law is
+// stretched by lambda afterwards (ratios of q̇ scale by 1/λ, of q̈ by 1/λ²). A constraint is active
+// on an interval when it reaches the limit the profile was solved with there (the limit times the
+// interval's tightening; velocity: its square root).
+void ReportChecks(const std::vector<internal::IntervalCheck>& checks, const VectorXd& scale,
+                  int per_interval, double lambda, TimeOptimalTrajectory* r) {
+  const int N = static_cast<int>(checks.size());
+  PeakRatios& peaks = r->peaks;
+  peaks = PeakRatios{};
+  peaks.velocity = peaks.acceleration = 0.0;
+  peaks.points = static_cast<long>(N) * (per_interval + 2);
+  r->active.assign(N, ActiveConstraint{});
+  const double sv = 1.0 / lambda, sa = 1.0 / (lambda * lambda);
+  for (int k = 0; k < N; ++k) {
+    const internal::IntervalCheck& c = checks[k];
+    const double v = c.velocity * sv, a = c.acceleration * sa;
+    if (v > peaks.velocity) {
+      peaks.velocity = v;
+      peaks.velocity_joint = c.velocity_joint;
+    }
+    if (a > peaks.acceleration) {
+      peaks.acceleration = a;
+      peaks.acceleration_joint = c.acceleration_joint;
+    }
+    const double applied = std::min(scale[k], scale[k + 1]);
+    const double nv = c.velocity / std::sqrt(applied), na = c.acceleration / applied;
+    ActiveConstraint& act = r->active[k];
+    act.ratio = std::max(v, a);
+    if (std::max(nv, na) >= 1.0 - ActiveConstraint::kActiveTolerance) {
+      act.kind = nv >= na ? ConstraintKind::kVelocity : ConstraintKind::kAcceleration;
+      act.joint = nv >= na ? c.velocity_joint : c.acceleration_joint;
+    }
+  }
+}
+
+// The velocity/acceleration optimum within the limits between grid points too (interval_check.h):
+// solved, checked on every interval, tightened where an interval exceeds, solved again. A
+// rest-to-rest law still over a limit after the passes gets a uniform time stretch; with a
+// moving end that is not possible (it would change the boundary speed), and the outcome says the
+// boundary speed is infeasible.
+StatusOr<TimeOptimalTrajectory> ScaleWithinLimits(
+    const GeometricPath& path, const KinematicLimits& limits, const TimeOptimalOptions& options,
+    const internal::PathGrid& grid, const internal::VaRequest& request, internal::VaWorkspace* ws,
+    TimeOptimalTrajectory r) {
+  const int N = grid.intervals;
+  const bool dense = options.limits_between_grid_points;
+  // The interval bound needs second differences: at least 3 interior points when it is used.
+  const int per_interval = dense ? std::max(kMinDensePoints, options.check_points_per_piece)
+                                 : options.check_points_per_piece;
+  internal::InteriorPoints points;
+  StopReason stop = StopReason::kNone;
+  GEODESIC_RETURN_IF_ERROR(
+      internal::EvaluateInterior(path, grid, per_interval, options.stop, &points, &stop));
+  if (stop != StopReason::kNone) return Stopped(std::move(r), stop, "the path evaluation");
+  internal::RefinedVa refined;
+  internal::RefineVa(grid, points, limits, request, dense ? kMaxDensePasses : 0, ws, &refined);
+  r.dense_passes = refined.passes;
+  if (refined.status == internal::VaStatus::kStopped) {
+    return Stopped(std::move(r), refined.stop_reason, "the reachability passes");
+  }
+  if (refined.status != internal::VaStatus::kOk) {
+    SetInfeasible(refined.profile, grid, options, &r);
+    if (refined.passes > 0) {
+      r.message += " (with the limits tightened where they were exceeded between grid points)";
+    }
+    return r;
+  }
+  r.grid_duration = refined.grid_duration;
+  const internal::VaProfile& va = refined.profile;
+  PathTimeLaw law;
+  if (!internal::BuildVaTimeLaw(grid, va, &law) || !std::isfinite(law.end_time)) {
+    return TooSmall();
+  }
+  double lambda = 1.0;
+  if (dense && refined.worst_bound > 1.0 + internal::kIntervalTolerance) {
+    const int k = refined.worst_interval;
+    const std::string where = "on s in [" + FormatDouble(grid.s(k)) + ", " +
+                              FormatDouble(grid.s(k + 1)) + "] (bound " +
+                              FormatDouble(refined.worst_bound) + " on the limit ratio, after " +
+                              std::to_string(refined.passes) + " tightening passes)";
+    const bool moving_start = request.x_start > 0.0, moving_end = request.x_end > 0.0;
+    if (moving_start || moving_end) {
+      // A uniform stretch would change the boundary speeds; blame the nearer moving end.
+      const bool blame_start = moving_start && (!moving_end || 2 * k < N);
+      r.outcome = blame_start ? TimeOptimalOutcome::kInfeasibleStartSpeed
+                              : TimeOptimalOutcome::kInfeasibleEndSpeed;
+      r.message = (blame_start ? "start_path_speed " + FormatDouble(options.start_path_speed)
+                               : "end_path_speed " + FormatDouble(options.end_path_speed)) +
+                  " 1/s: with this boundary speed held fixed, the limits could not be kept "
+                  "between the grid points " +
+                  where + ", and a uniform time stretch would change the boundary speed";
+      return r;
+    }
+    // Exact: at every s, q̇ scales by 1/λ and q̈ by 1/λ², and so do the interval bounds.
+    lambda = std::sqrt(refined.worst_bound) * (1.0 + internal::kIntervalTolerance);
+    internal::StretchTimeLaw(lambda, &law);
+  }
+  r.time_stretch = lambda;
+  r.outcome = TimeOptimalOutcome::kOptimal;
+  r.duration = r.optimal_duration = law.end_time;
+  r.jerk_slowdown = 1.0;
+  r.time_law = std::move(law);
+  r.path_speed.resize(N + 1);
+  for (int k = 0; k <= N; ++k) r.path_speed[k] = std::sqrt(va.x[k]) / lambda;
+  r.path_acceleration = va.u;
+  for (double& u : r.path_acceleration) u /= lambda * lambda;
+  ReportChecks(refined.checks, refined.scale, per_interval, lambda, &r);
+  const std::string detail =
+      dense ? FormatDouble(r.duration / r.grid_duration) +
+                  "x the optimum checked at grid points only; " + std::to_string(refined.passes) +
+                  " tightening passes" +
+                  (lambda > 1.0 ? ", time stretch " + FormatDouble(lambda) : std::string())
+            : "limits checked at the grid points only; peak ratios between them " +
+                  FormatDouble(r.peaks.velocity) + " (velocity), " +
+                  FormatDouble(r.peaks.acceleration) + " (acceleration)";
+  r.message =
+      "time-optimal on " + std::to_string(N) + " grid intervals: " + FormatDouble(r.duration) +
+      " s (" + detail + "); active: velocity on " + Share(r.active, ConstraintKind::kVelocity) +
+      ", acceleration on " + Share(r.active, ConstraintKind::kAcceleration) + " of the intervals";
+  return r;
+}
+
+}  // namespace
+
 StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
                                                    const KinematicLimits& limits,
                                                    const TimeOptimalOptions& options) {
@@ -286,7 +422,7 @@ StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
   if (grid.zero_length) {
     r.outcome = limits.has_jerk() ? TimeOptimalOutcome::kJerkLimited : TimeOptimalOutcome::kOptimal;
     r.message = "zero-length path (q' = 0 at every grid point): duration 0";
-    r.duration = r.optimal_duration = 0.0;
+    r.duration = r.optimal_duration = r.grid_duration = 0.0;
     r.jerk_slowdown = 1.0;
     r.path_speed.assign(N + 1, 0.0);
     r.path_acceleration.assign(N, 0.0);
@@ -297,11 +433,14 @@ StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
   }
 
   internal::VaWorkspace ws;
-  internal::VaProfile va;
   internal::VaRequest request;
   request.x_start = x_start;
   request.x_end = x_end;
   request.stop = options.stop;
+  if (!limits.has_jerk()) {
+    return ScaleWithinLimits(*path, limits, options, grid, request, &ws, std::move(r));
+  }
+  internal::VaProfile va;
   internal::SolveVa(grid, limits, request, &ws, &va);
   if (va.status == internal::VaStatus::kStopped) {
     return Stopped(std::move(r), va.stop_reason, "the reachability passes");
@@ -313,37 +452,13 @@ StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
   PathTimeLaw va_law;
   if (!internal::BuildVaTimeLaw(grid, va, &va_law) || !std::isfinite(va_law.end_time)) {
     // Only limits so small against the path that ṡ² underflows (e.g. a_i = 1e-300) get here.
-    return InvalidArgumentError("max_acceleration",
-                                "too small for this path: the duration is not finite in "
-                                "double precision");
+    return TooSmall();
   }
   r.optimal_duration = va_law.end_time;
+  r.grid_duration = va_law.end_time;
   r.path_speed.resize(N + 1);
   for (int k = 0; k <= N; ++k) r.path_speed[k] = std::sqrt(va.x[k]);
   r.path_acceleration = va.u;
-
-  internal::CheckReport report;
-  if (!limits.has_jerk()) {
-    internal::CheckSettings settings;
-    settings.interior = options.check_points_per_piece;
-    settings.va_grid = &grid;
-    settings.stop = options.stop;
-    GEODESIC_RETURN_IF_ERROR(internal::CheckTimeLaw(*path, limits, va_law, N, settings, &report));
-    if (report.stop_reason != StopReason::kNone) {
-      return Stopped(std::move(r), report.stop_reason, "the dense check");
-    }
-    r.outcome = TimeOptimalOutcome::kOptimal;
-    r.time_law = std::move(va_law);
-    r.duration = r.optimal_duration;
-    r.jerk_slowdown = 1.0;
-    r.peaks = report.peaks;
-    r.active = std::move(report.active);
-    r.message = "time-optimal on " + std::to_string(N) +
-                " grid intervals: " + FormatDouble(r.duration) + " s; active: velocity on " +
-                Share(r.active, ConstraintKind::kVelocity) + ", acceleration on " +
-                Share(r.active, ConstraintKind::kAcceleration) + " of the intervals";
-    return r;
-  }
 
   internal::JerkResult jerk;
   GEODESIC_RETURN_IF_ERROR(internal::SolveJerkLimited(*path, limits, options, grid, x_start, x_end,
