@@ -39,6 +39,15 @@ struct UrdfOptions {
   size_t max_bytes = 16u << 20;   ///< cap on the URDF text (checked before parsing)
   /// Cap on links, checked on the raw text (occurrences of "<link") before urdfdom sees it.
   int max_links = 1024;
+  /// Acceleration and jerk limits of chain joints, by joint name (URDF has no element for them;
+  /// the built-in arms use this for their makers' figures): copied into
+  /// JointInfo::max_acceleration / max_jerk. Each value must be > 0 (+infinity: unknown).
+  struct RateLimits {
+    std::string joint;
+    double max_acceleration = std::numeric_limits<double>::infinity();
+    double max_jerk = std::numeric_limits<double>::infinity();
+  };
+  std::vector<RateLimits> rate_limits;
 };
 
 /// An immutable serial-chain model built from a URDF.

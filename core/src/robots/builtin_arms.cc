@@ -1,6 +1,8 @@
 // The built-in real arms: URDF texts embedded at build time (core/robots/, see SOURCES.md there),
 // each parsed once on first use.
 
+#include <array>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <string_view>
@@ -13,10 +15,25 @@ namespace geodesic {
 
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A built-in arm and the acceleration and jerk limits of its chain joints, base first (rad/s²,
+// rad/s³); rate_count 0: none that we can cite (JointInfo keeps +infinity).
 struct BuiltinSpec {
   const char* name;
   const char* end_effector;
+  std::array<const char*, 7> joints;
+  std::array<double, 7> max_acceleration;
+  std::array<double, 7> max_jerk;
+  int rate_count;  ///< joints with rate limits (0: none)
 };
+
+// Panda: libfranka's kMaxJointAcceleration and kMaxJointJerk (frankaemika/libfranka,
+// include/franka/rate_limiting.h, in the releases for the Panda; later releases carry the
+// FR3's constants): the ceilings of libfranka's rate limiter for joint commands at 1 kHz.
+// iiwa14: the drake:acceleration attributes of the embedded URDF's <limit> elements (Drake's
+// iiwa14_no_collision.urdf, RobotLocomotion/models; see core/robots/SOURCES.md), which urdfdom
+// does not read; Drake publishes no jerk limits for it.
 
 // iiwa14: the URDF's <transmission> blocks carry drake:rotor_inertia and drake:gear_ratio. Drake
 // adds the reflected rotor inertia rotor_inertia·gear_ratio² to M's diagonal (3.382 kg·m² for
@@ -24,10 +41,22 @@ struct BuiltinSpec {
 // out here (M is the links' alone, like MuJoCo and KDL); the lead adds armature as an optional
 // request field.
 constexpr BuiltinSpec kBuiltins[] = {
-    {"ur5e", "tool0"},
-    {"ur5", "tool0"},
-    {"panda", "panda_hand_tcp"},
-    {"iiwa14", "iiwa_link_ee"},
+    {"ur5e", "tool0", {}, {}, {}, 0},
+    {"ur5", "tool0", {}, {}, {}, 0},
+    {"panda",
+     "panda_hand_tcp",
+     {"panda_joint1", "panda_joint2", "panda_joint3", "panda_joint4", "panda_joint5",
+      "panda_joint6", "panda_joint7"},
+     {15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0},
+     {7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0},
+     7},
+    {"iiwa14",
+     "iiwa_link_ee",
+     {"iiwa_joint_1", "iiwa_joint_2", "iiwa_joint_3", "iiwa_joint_4", "iiwa_joint_5",
+      "iiwa_joint_6", "iiwa_joint_7"},
+     {8.57, 8.57, 8.74, 11.36, 12.23, 15.72, 15.72},
+     {kInf, kInf, kInf, kInf, kInf, kInf, kInf},
+     7},
 };
 constexpr int kBuiltinCount = static_cast<int>(sizeof(kBuiltins) / sizeof(kBuiltins[0]));
 
@@ -76,6 +105,10 @@ StatusOr<std::shared_ptr<const SpatialArm>> BuiltinSpatialArm(const std::string&
       UrdfOptions options;
       options.end_effector_link = kBuiltins[i].end_effector;
       options.name = kBuiltins[i].name;
+      for (int j = 0; j < kBuiltins[i].rate_count; ++j) {
+        options.rate_limits.push_back(
+            {kBuiltins[i].joints[j], kBuiltins[i].max_acceleration[j], kBuiltins[i].max_jerk[j]});
+      }
       StatusOr<std::shared_ptr<const SpatialArm>> arm =
           SpatialArm::FromUrdf(std::string(text), options);
       // The embedded texts are tested; a failure here is a bug in core, not bad input.

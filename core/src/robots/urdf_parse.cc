@@ -397,6 +397,25 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
                                                          base_name + "' and '" +
                                                          options.end_effector_link + "'");
   }
+  for (size_t r = 0; r < options.rate_limits.size(); ++r) {
+    const UrdfOptions::RateLimits& rl = options.rate_limits[r];
+    const std::string field = "rate_limits[" + std::to_string(r) + "]";
+    const auto it = chain_index.find(rl.joint);
+    if (it == chain_index.end()) {
+      return InvalidArgumentError(field + ".joint",
+                                  "'" + rl.joint + "' is not a joint of the chain");
+    }
+    if (!(rl.max_acceleration > 0.0)) {
+      return InvalidArgumentError(field + ".max_acceleration",
+                                  "must be > 0, got " + FormatDouble(rl.max_acceleration));
+    }
+    if (!(rl.max_jerk > 0.0)) {
+      return InvalidArgumentError(field + ".max_jerk",
+                                  "must be > 0, got " + FormatDouble(rl.max_jerk));
+    }
+    arm->joints_[it->second].max_acceleration = rl.max_acceleration;
+    arm->joints_[it->second].max_jerk = rl.max_jerk;
+  }
 
   // Every movable joint off the chain is locked at 0, listed in depth-first order from the root;
   // one that mimics a chain joint would move with q, which a locked joint cannot.
