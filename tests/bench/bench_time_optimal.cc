@@ -145,11 +145,12 @@ void BM_PathEvaluate(benchmark::State& state) {
 }
 
 template <class Path>
-void Run(benchmark::State& state, bool jerk, int check_points) {
+void Run(benchmark::State& state, bool jerk, int check_points, bool between_grid_points = true) {
   const auto path = std::make_shared<Path>();
   TimeOptimalOptions options;
   options.grid_intervals = static_cast<int>(state.range(0));
   options.check_points_per_piece = check_points;
+  options.limits_between_grid_points = between_grid_points;
   const KinematicLimits limits = Limits(jerk);
   TimeOptimalTrajectory r;
   long solves = 0;
@@ -171,6 +172,10 @@ void Run(benchmark::State& state, bool jerk, int check_points) {
   state.counters["T_s"] = r.duration;
   state.counters["peak_v"] = r.peaks.velocity;
   state.counters["peak_a"] = r.peaks.acceleration;
+  if (!jerk) {
+    state.counters["passes"] = r.dense_passes;
+    state.counters["price"] = r.duration / r.grid_duration;
+  }
   if (jerk) {
     state.counters["iters"] = r.jerk_iterations;
     state.counters["slowdown"] = r.jerk_slowdown;
@@ -179,16 +184,26 @@ void Run(benchmark::State& state, bool jerk, int check_points) {
   state.SetComplexityN(state.range(0));
 }
 
-// The default: velocity/acceleration limits, dense check with 3 interior points per piece.
+// The default: velocity/acceleration limits kept between grid points (interval bounds from 3
+// interior points per interval, tightening passes).
 void BM_TimeOptimal(benchmark::State& state) { Run<PolyPath>(state, false, 3); }
-// Without interior check points (peaks and active constraints from the grid points only).
-void BM_TimeOptimalNoCheck(benchmark::State& state) { Run<PolyPath>(state, false, 0); }
+// The grid-point optimum only (limits_between_grid_points = false), its peaks still measured at
+// 3 interior points per interval: the difference to BM_TimeOptimal is the tightening's cost.
+void BM_TimeOptimalGridOnly(benchmark::State& state) { Run<PolyPath>(state, false, 3, false); }
+// The grid-point optimum without interior check points (peaks and active constraints from the
+// grid points only).
+void BM_TimeOptimalNoCheck(benchmark::State& state) { Run<PolyPath>(state, false, 0, false); }
 void BM_TimeOptimalSine(benchmark::State& state) { Run<SinePath>(state, false, 3); }
 void BM_TimeOptimalJerk(benchmark::State& state) { Run<PolyPath>(state, true, 3); }
 
 BENCHMARK_TEMPLATE(BM_PathEvaluate, PolyPath);
 BENCHMARK_TEMPLATE(BM_PathEvaluate, SinePath);
 BENCHMARK(BM_TimeOptimal)
+    ->RangeMultiplier(10)
+    ->Range(100, 100000)
+    ->Unit(benchmark::kMicrosecond)
+    ->Complexity(benchmark::oN);
+BENCHMARK(BM_TimeOptimalGridOnly)
     ->RangeMultiplier(10)
     ->Range(100, 100000)
     ->Unit(benchmark::kMicrosecond)

@@ -290,9 +290,11 @@ struct TimeOptimalTrajectory {
 /// trajectory.
 ///
 /// Cost: O(N·n) time and memory: N + 1 path evaluations for the grid and N·check_points_per_piece
-/// for the check (at least 3N with limits_between_grid_points), plus one reachability solve per
-/// tightening pass; 0.44 ms for n = 7, N = 1000 on one core before the tightening was added
-/// (tests/bench/bench_time_optimal.cc; not re-measured since).
+/// for the check (at least 3N with limits_between_grid_points), plus one reachability solve and
+/// interval check per tightening pass. For n = 7, N = 1000 (tests/bench/bench_time_optimal.cc,
+/// median CPU time of 5, pinned to one core of a shared, loaded 2-core machine): 1.27 ms with
+/// the tightening (1 pass), 0.53 ms for the grid-point optimum with the same check points, 0.52
+/// ms without them (0.44 ms measured for the latter on an idle machine before).
 /// With jerk limits, each refinement pass costs about as much again plus ~4N path evaluations
 /// (with q'''); typically 10–25 passes. Thread-safe; no shared state.
 StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
