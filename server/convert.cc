@@ -406,6 +406,8 @@ void ChainInfoToProto(const Robot& robot, v1::ChainInfo* out) {
     j->set_lower(joint.lower);
     j->set_upper(joint.upper);
     j->set_max_velocity(joint.max_velocity);
+    j->set_max_acceleration(joint.max_acceleration);
+    j->set_max_jerk(joint.max_jerk);
   }
   if (const auto* arm = dynamic_cast<const SpatialArm*>(&robot)) {
     out->set_base_link(arm->base_link());

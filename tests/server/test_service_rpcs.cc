@@ -344,6 +344,21 @@ TEST(ListRobotsRpc, ListsThePaperArmsAndTheRealArms) {
   EXPECT_DOUBLE_EQ(panda.chain().joints(0).lower(), -2.8973);
   EXPECT_DOUBLE_EQ(panda.chain().joints(0).upper(), 2.8973);
   EXPECT_DOUBLE_EQ(panda.chain().joints(0).max_velocity(), 2.175);
+  // Acceleration and jerk limits: libfranka's for the Panda (kMaxJointAcceleration,
+  // kMaxJointJerk), the URDF's drake:acceleration for the iiwa14, none for the UR arms.
+  const std::vector<double> panda_accel = {15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0};
+  const std::vector<double> panda_jerk = {7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0};
+  const std::vector<double> iiwa_accel = {8.57, 8.57, 8.74, 11.36, 12.23, 15.72, 15.72};
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_EQ(panda.chain().joints(i).max_acceleration(), panda_accel[static_cast<size_t>(i)]);
+    EXPECT_EQ(panda.chain().joints(i).max_jerk(), panda_jerk[static_cast<size_t>(i)]);
+    EXPECT_EQ(response.robots(5).chain().joints(i).max_acceleration(),
+              iiwa_accel[static_cast<size_t>(i)]);
+    EXPECT_TRUE(std::isinf(response.robots(5).chain().joints(i).max_jerk()));
+  }
+  for (const v1::Joint& j : response.robots(2).chain().joints()) {
+    EXPECT_TRUE(std::isinf(j.max_acceleration()) && std::isinf(j.max_jerk()));
+  }
   EXPECT_EQ(response.robots(2).chain().end_effector_link(), "tool0");
   EXPECT_EQ(response.robots(5).chain().end_effector_link(), "iiwa_link_ee");
 }
