@@ -18,8 +18,10 @@ configure_and_build() {  # dir, extra cmake args...
   ninja -C "$dir" -j "$jobs"
 }
 
-step "build (RelWithDebInfo)"
-configure_and_build build
+# CI's plain build has no debug information (a large share of the compile time of the
+# template-heavy units); the sanitizer builds keep line tables only (-g1, CMakeLists.txt).
+step "build (-O2, no debug information)"
+configure_and_build build -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG"
 step "clang-tidy (the sources the last commit changed)"
 bash .ci/tidy.sh build
 step "tests"

@@ -148,12 +148,12 @@ step "host CLI against $hostport"
 # -- 6. SIGTERM with a solve in flight -------------------------------------------------------
 # A two-point solve that takes seconds (3R, N = 60000, unpolished, through Ipopt: ~6 s on an
 # idle core, ~2 s per Ipopt iteration, so it is still running when the stop arrives; the default
-# Newton back end would finish it in ~0.6 s), started from the host; the stop is sent once its
-# streamed progress shows it running, and the drain must let it finish.
+# Newton back end would finish it in ~0.6 s; the local search: one solve, not the default
+# multi-start of coarse ones), started from the host; the stop is sent once its streamed
+# progress shows it running, and the drain must let it finish.
 step "stop (SIGTERM, grace ${grace} s) with a solve in flight"
-"$host_cli" solve --example c --nodes 60000 --no-polish --method ipopt --samples 11 --format json \
-  --deadline 60 \
-  --progress on --server "$hostport" >"$work/inflight.json" 2>"$work/inflight.err" &
+"$host_cli" solve --example c --nodes 60000 --no-polish --method ipopt --search local --samples 11 \
+  --format json --deadline 60 --progress on --server "$hostport" >"$work/inflight.json" 2>"$work/inflight.err" &
 inflight=$!
 for _ in $(seq 1 300); do
   grep -q 'iteration 1 ' "$work/inflight.err" && break

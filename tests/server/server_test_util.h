@@ -170,6 +170,13 @@ inline v1::ShootRequest EndlessShoot() {
   return r;
 }
 
+/// A sanitizer build: timing and memory bounds of the uninstrumented server do not apply.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 /// Time allowances are this many times longer under ThreadSanitizer (5-15x slower code).
 #if defined(__SANITIZE_THREAD__)
 inline constexpr double kSlowdown = 10.0;

@@ -51,6 +51,8 @@ v1::SolveTwoPointRequest LongIpoptSolve() {
 // every solve is stopped through its stop token at the grace (waiting for the lock included),
 // each client gets UNAVAILABLE at once, and the process exits within grace + 1 s.
 TEST(ServerProcess, ShutdownKeepsItsGraceWithEightLongSolvesInFlight) {
+  // The hard exit at grace + 0.95 s races an instrumented server's slower drain and exit.
+  if (kSanitized) GTEST_SKIP() << "a timing bound: measured in the uninstrumented build only";
   constexpr double kGrace = 2.0;
   ServerProcess server({"--max-concurrent-solves", "8", "--max-solves-per-peer", "8", "--threads",
                         "32", "--shutdown-grace-seconds", "2"});
@@ -119,6 +121,8 @@ grpc::Status SendOversizedShoot(grpc::Channel* channel, const grpc::Slice& paylo
 // overshoot it: peaks of start + 177..201 MiB seen with a 128 MiB quota; one 1 GiB request
 // without the quota peaks at 1045 MiB).
 TEST(ServerProcess, FloodOfOneGiBRequestsKeepsRssUnderTheMemoryBound) {
+  // ASan's shadow memory and quarantine are not the server's.
+  if (kSanitized) GTEST_SKIP() << "an RSS bound: measured in the uninstrumented build only";
   constexpr long kQuotaMiB = 128;
   ServerProcess server({"--max-memory-bytes", std::to_string(kQuotaMiB << 20)});
   ASSERT_TRUE(server.ok()) << server.Log();

@@ -30,12 +30,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-
 std::unique_ptr<v1::GeodesicService::Stub> Stub(const std::string& target) {
   grpc::ChannelArguments args;
   args.SetInt("grpc.use_local_subchannel_pool", 1);
@@ -182,9 +176,7 @@ double P99Ms(v1::GeodesicService::Stub* stub, int n, long* failures) {
 }
 
 TEST(Soak, SlowReadersDoNotRaiseANormalClientsP99) {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  GTEST_SKIP() << "a latency bound: measured in the uninstrumented build only";
-#endif
+  if (kSanitized) GTEST_SKIP() << "a latency bound: measured in the uninstrumented build only";
   ServerProcess server({"--max-solves-per-peer", "16"});
   ASSERT_TRUE(server.ok()) << server.Log();
   auto stub = Stub(server.target());
