@@ -65,8 +65,12 @@ Problem Combined3R() {
   return p;
 }
 
+// The solver's cost: one descent from the straight line (TwoPointSearch::kLocal), the work these
+// benchmarks measured before the multi-start search existed. The default search is measured by
+// the *MultiStart benchmarks.
 void Run(benchmark::State& state, const Problem& p, bool polish,
-         TwoPointMethod method = TwoPointMethod::kAuto) {
+         TwoPointMethod method = TwoPointMethod::kAuto,
+         TwoPointSearch search = TwoPointSearch::kLocal) {
   TwoPointProblem problem;
   problem.q0 = p.q0;
   problem.q1 = p.q1;
@@ -75,6 +79,7 @@ void Run(benchmark::State& state, const Problem& p, bool polish,
   TwoPointSettings options;
   options.polish = polish;
   options.method = method;
+  options.search = search;
   TwoPointResult r;
   double newton = 0, ipopt = 0, polish_s = 0;
   for (auto _ : state) {
@@ -124,6 +129,14 @@ BENCHMARK(BM_Ur5ePose)->Arg(64)->Unit(benchmark::kMillisecond);
 void BM_Kinetic2R(benchmark::State& state) { Run(state, Kinetic2R(), true); }
 void BM_Kinetic2RUnpolished(benchmark::State& state) { Run(state, Kinetic2R(), false); }
 void BM_Combined3R(benchmark::State& state) { Run(state, Combined3R(), true); }
+void BM_Kinetic2RMultiStart(benchmark::State& state) {
+  Run(state, Kinetic2R(), true, TwoPointMethod::kAuto, TwoPointSearch::kMultiStart);
+}
+void BM_Combined3RMultiStart(benchmark::State& state) {
+  Run(state, Combined3R(), true, TwoPointMethod::kAuto, TwoPointSearch::kMultiStart);
+}
+BENCHMARK(BM_Kinetic2RMultiStart)->Arg(64)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Combined3RMultiStart)->Arg(64)->Unit(benchmark::kMicrosecond);
 // The same with Ipopt only, for comparison (and for problems where bounds are active).
 void BM_Kinetic2RIpopt(benchmark::State& state) {
   Run(state, Kinetic2R(), true, TwoPointMethod::kIpopt);
@@ -172,6 +185,7 @@ int Compare(int argc, char** argv) {
   problem.nodes = argc > 7 ? std::atoi(argv[7]) : 64;
   problem.sampling.reset();
   TwoPointSettings options;
+  options.search = TwoPointSearch::kLocal;  // matched against one solve_bvp run
   if (argc > 8 && std::strcmp(argv[8], "ipopt") == 0) options.method = TwoPointMethod::kIpopt;
   std::vector<double> times;
   StatusOr<TwoPointResult> r = SolveTwoPoint(*metric, problem, options);
