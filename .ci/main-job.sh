@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 bash .ci/deps.sh
 
 build=${GEODESIC_BUILD_DIR:-build}
-cmake -S . -B "$build" -G Ninja >/dev/null  # same build as the test command
+cmake -S . -B "$build" -G Ninja >/dev/null  # the test command's build directory
 ninja -C "$build" -j "$(nproc)" geodesic_server geodesic_cli
 
 addr=${GEODESIC_LISTEN:-127.0.0.1:50051}
