@@ -39,7 +39,9 @@ endif()
 if(NOT GEODESIC_SANITIZE STREQUAL "" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12's sanitizer instrumentation makes -Wmaybe-uninitialized fire inside libstdc++'s
   # std::regex/std::function (false positives; GCC documents that -fsanitize can add warnings).
-  target_compile_options(geodesic_warnings INTERFACE -Wno-maybe-uninitialized)
+  # Likewise -Wnull-dereference inside Eigen's inlined visitors under TSan (search.cc's maxCoeff).
+  target_compile_options(geodesic_warnings INTERFACE -Wno-maybe-uninitialized
+                                                     -Wno-null-dereference)
 endif()
 if(NOT GEODESIC_SANITIZE STREQUAL "")
   # Sanitizer builds check invariants too: assert(), Eigen's bounds checks and GEODESIC_DCHECK
