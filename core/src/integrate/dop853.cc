@@ -4,6 +4,8 @@
 
 #include "integrate/dop853.h"
 
+#include "integrate/adaptive_rk.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -47,16 +49,6 @@ constexpr double kD[4][16] = {
 // clang-format on
 
 constexpr int kStages = 12;
-constexpr double kSafety = 0.9;
-constexpr double kFacMin = 1.0 / 3.0;  // h_new >= h / 3
-constexpr double kFacMax = 6.0;        // h_new <= 6 h
-constexpr double kExpo = 1.0 / 8.0;
-constexpr double kRhsFailureShrink = 0.25;
-
-bool EvaluateStage(const OdeRhs& f, double t, const VectorXd& y, VectorXd* out, long* counter) {
-  ++*counter;
-  return f(t, y, out) && out->allFinite();
-}
 
 using StageArray = std::array<VectorXd, 16>;
 
@@ -167,148 +159,63 @@ class DenseStep final : public Dopri5Step {
   mutable std::array<VectorXd, 7> poly_;
 };
 
+// The method for the shared step loop (adaptive_rk.h), with DOP853's controller (safety 0.9,
+// step ratio in [1/3, 6], no PI term).
+class Dop853Method {
+ public:
+  static constexpr StepSizeControl kControl = {.safety = 0.9,
+                                               .fac_min = 1.0 / 3.0,
+                                               .fac_max = 6.0,
+                                               .expo = 1.0 / 8.0,
+                                               .beta = 0.0,
+                                               .hinit_exponent = 1.0 / 8.0};
+
+  Dop853Method(const OdeRhs& f, Eigen::Index n)
+      : f_(f), y1_(n), ytmp_(n), e5_(n), e3_(n), y_start_(n) {
+    for (VectorXd& v : k_) v.resize(n);
+    dense_.f = &f_;
+    dense_.k = &k_;
+    dense_.y0 = &y_start_;
+    dense_.y1 = &y1_;
+  }
+
+  VectorXd& Slope() { return k_[0]; }
+  const VectorXd& Solution() const { return y1_; }
+
+  bool Step(double t, const VectorXd& y, double h, long* rhs_evaluations) {
+    dense_.rhs_evaluations = rhs_evaluations;  // the dense output's extra stages count there too
+    return TakeStep(f_, t, y, h, &k_, &y1_, &ytmp_, rhs_evaluations);
+  }
+
+  double Error(const VectorXd& y, double h, double rtol, double atol, long components) {
+    return ErrorNorm(k_, y, y1_, h, rtol, atol, components, &e5_, &e3_);
+  }
+
+  const Dopri5Step& Dense(double t, double t_new, const VectorXd& y) {
+    y_start_ = y;
+    dense_.t0 = t;
+    dense_.t1 = t_new;
+    dense_.Reset();
+    return dense_;
+  }
+
+  void Advance(VectorXd* y) {
+    k_[0].swap(k_[kStages]);  // FSAL
+    y->swap(y1_);
+  }
+
+ private:
+  const OdeRhs& f_;
+  StageArray k_;
+  VectorXd y1_, ytmp_, e5_, e3_, y_start_;
+  DenseStep dense_;
+};
 }  // namespace
 
 Dopri5Result IntegrateDop853(const OdeRhs& f, double t0, const Eigen::VectorXd& y0, double t_final,
                              const Dopri5Options& options, const StepObserver& observer) {
-  Dopri5Result result;
-  result.t_reached = t0;
-  result.y = y0;
-  if (!y0.allFinite() || !std::isfinite(t0) || !std::isfinite(t_final)) {
-    result.status = Dopri5Status::kNonFinite;
-    return result;
-  }
-  const double span = t_final - t0;
-  if (!(span > 0.0) || !(options.rtol > 0.0) || !(options.atol > 0.0)) {
-    result.status = Dopri5Status::kStepUnderflow;
-    return result;
-  }
-  const double rtol = options.rtol, atol = options.atol;
-  const double h_max = options.h_max > 0.0 ? std::min(options.h_max, span) : span;
-  const Eigen::Index n = y0.size();
-
-  StageArray k;
-  for (VectorXd& v : k) v.resize(n);
-  VectorXd y = y0, y1(n), ytmp(n), e5(n), e3(n);
-  double t = t0;
-  if (!EvaluateStage(f, t, y, &k[0], &result.rhs_evaluations)) {
-    result.status = Dopri5Status::kRhsFailed;
-    return result;
-  }
-
-  // Initial step size (Hairer's HINIT for order 8).
-  double h = options.h_initial;
-  if (!(h > 0.0)) {
-    const VectorXd sk = (atol + rtol * y.cwiseAbs().array()).matrix();
-    const double dnf = std::sqrt((k[0].array() / sk.array()).square().mean());
-    const double dny = std::sqrt((y.array() / sk.array()).square().mean());
-    h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : 0.01 * dny / dnf;
-    h = std::min(h, h_max);
-    ytmp = y + h * k[0];
-    double der2 = 0.0;
-    if (EvaluateStage(f, t + h, ytmp, &k[1], &result.rhs_evaluations)) {
-      der2 = std::sqrt(((k[1] - k[0]).array() / sk.array()).square().mean()) / h;
-    }
-    const double der12 = std::max(std::abs(der2), dnf);
-    const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, kExpo);
-    h = std::min({100.0 * h, h1, h_max});
-  }
-  h = std::min(h, h_max);
-
-  DenseStep dense;
-  dense.f = &f;
-  dense.rhs_evaluations = &result.rhs_evaluations;
-  dense.k = &k;
-  VectorXd y_start(n);
-  dense.y0 = &y_start;
-  dense.y1 = &y1;
-  bool last_rejected = false;
-  const double h_floor = 1e-14;
-
-  while (true) {
-    if (options.stop != nullptr) {
-      const StopReason reason = options.stop->Check();
-      if (reason == StopReason::kCancelled) {
-        result.status = Dopri5Status::kCancelled;
-        break;
-      }
-      if (reason == StopReason::kDeadline) {
-        result.status = Dopri5Status::kDeadline;
-        break;
-      }
-    }
-    if (result.steps >= options.max_steps) {
-      result.status = Dopri5Status::kStepLimit;
-      break;
-    }
-    const double h_min = h_floor * std::max(std::abs(t), span);
-    bool last = false;
-    if (t + 1.01 * h >= t_final) {
-      h = t_final - t;
-      last = true;
-    }
-    if (!TakeStep(f, t, y, h, &k, &y1, &ytmp, &result.rhs_evaluations)) {
-      ++result.rejected;
-      last_rejected = true;
-      h *= kRhsFailureShrink;
-      if (h < h_min) {
-        result.status = Dopri5Status::kRhsFailed;
-        break;
-      }
-      continue;
-    }
-    const double e = ErrorNorm(k, y, y1, h, rtol, atol, options.error_components, &e5, &e3);
-    if (!std::isfinite(e)) {
-      ++result.rejected;
-      last_rejected = true;
-      h *= kRhsFailureShrink;
-      if (h < h_min) {
-        result.status = Dopri5Status::kNonFinite;
-        break;
-      }
-      continue;
-    }
-    const double fac11 = std::pow(e, kExpo);
-    if (e <= 1.0) {
-      const double fac = std::clamp(fac11 / kSafety, 1.0 / kFacMax, 1.0 / kFacMin);
-      double h_new = std::min(h / fac, h_max);
-      if (last_rejected) h_new = std::min(h_new, h);
-      last_rejected = false;
-      const double t_new = last ? t_final : t + h;
-      ++result.steps;
-      result.t_reached = t_new;
-      bool go_on = true;
-      if (observer) {
-        y_start = y;
-        dense.t0 = t;
-        dense.t1 = t_new;
-        dense.Reset();
-        go_on = observer(dense);
-      }
-      k[0].swap(k[kStages]);  // FSAL
-      y.swap(y1);
-      t = t_new;
-      if (!go_on || last) {
-        result.status = Dopri5Status::kCompleted;
-        break;
-      }
-      if (h_new < h_min) {
-        result.status = Dopri5Status::kStepUnderflow;
-        break;
-      }
-      h = h_new;
-    } else {
-      ++result.rejected;
-      h /= std::min(1.0 / kFacMin, fac11 / kSafety);
-      last_rejected = true;
-      if (h < h_min) {
-        result.status = Dopri5Status::kStepUnderflow;
-        break;
-      }
-    }
-  }
-  result.y = y;
-  return result;
+  Dop853Method method(f, y0.size());
+  return IntegrateAdaptive(method, f, t0, y0, t_final, options, observer);
 }
 
 }  // namespace geodesic::internal

@@ -3,6 +3,8 @@
 
 #include "geodesic/integrator.h"
 
+#include "integrate/adaptive_rk.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -31,22 +33,7 @@ constexpr double kD1 = -12715105075.0 / 11282082432.0, kD3 = 87487479700.0 / 327
                  kD4 = -10690763975.0 / 1880347072.0, kD5 = 701980252875.0 / 199316789632.0,
                  kD6 = -1453857185.0 / 822651844.0, kD7 = 69997945.0 / 29380423.0;
 
-// PI controller (DOPRI5 defaults).
-constexpr double kSafety = 0.9;
-constexpr double kBeta = 0.04;
-constexpr double kExpo1 = 0.2 - kBeta * 0.75;
-constexpr double kFacMin = 0.2;   // h_new >= 0.2 h
-constexpr double kFacMax = 10.0;  // h_new <= 10 h
-// Absolute floor on the step (at t = 0, where the relative floor is 0).
-constexpr double kTinyStep = 1e-300;
-// Shrink factor after the right-hand side could not be evaluated at a stage.
-constexpr double kRhsFailureShrink = 0.25;
-
-// f at a stage, counted; a failed or non-finite evaluation is a failed stage.
-bool EvaluateStage(const OdeRhs& f, double t, const VectorXd& y, VectorXd* out, long* counter) {
-  ++*counter;
-  return f(t, y, out) && out->allFinite();
-}
+using internal::EvaluateStage;
 
 // The stages k2..k6 of one Dormand–Prince step of size h from (t, y) with k1 = f(t, y), and the
 // fifth-order solution y1 = y + h Σ b_i k_i. False when f fails at a stage. ytmp is scratch.
@@ -106,6 +93,57 @@ double ErrorNorm(const VectorXd& e, const VectorXd& y0, const VectorXd& y1, doub
   return std::sqrt(sum / static_cast<double>(std::max<Eigen::Index>(n, 1)));
 }
 
+// The method for the shared step loop (adaptive_rk.h), with DOPRI5's PI controller.
+class Dopri5Method {
+ public:
+  static constexpr internal::StepSizeControl kControl = {.safety = 0.9,
+                                                         .fac_min = 0.2,
+                                                         .fac_max = 10.0,
+                                                         .expo = 0.2 - 0.04 * 0.75,
+                                                         .beta = 0.04,
+                                                         .hinit_exponent = 0.2};
+
+  Dopri5Method(const OdeRhs& f, Eigen::Index n) : f_(f), y1_(n), ytmp_(n), k1_(n), k7_(n) {}
+
+  VectorXd& Slope() { return k1_; }
+  const VectorXd& Solution() const { return y1_; }
+
+  bool Step(double t, const VectorXd& y, double h, long* rhs_evaluations) {
+    dense_.rhs_evaluations = rhs_evaluations;  // Resolve's extra stages count there too
+    return TakeStages(f_, t, y, h, k1_, &k_, &y1_, &ytmp_, rhs_evaluations) &&
+           EvaluateStage(f_, t + h, y1_, &k7_, rhs_evaluations);
+  }
+
+  double Error(const VectorXd& y, double h, double rtol, double atol, long components) {
+    ytmp_ = h * (kE1 * k1_ + kE3 * k_.k3 + kE4 * k_.k4 + kE5 * k_.k5 + kE6 * k_.k6 + kE7 * k7_);
+    return ErrorNorm(ytmp_, y, y1_, rtol, atol, components);
+  }
+
+  const Dopri5Step& Dense(double t, double t_new, const VectorXd& y) {
+    const double h = t_new - t;
+    dense_.f = &f_;
+    dense_.t0 = t;
+    dense_.t1 = t_new;
+    dense_.r1 = y;
+    dense_.r2 = y1_ - y;
+    dense_.r3 = h * k1_ - dense_.r2;
+    dense_.r4 = dense_.r2 - h * k7_ - dense_.r3;
+    dense_.r5 = h * (kD1 * k1_ + kD3 * k_.k3 + kD4 * k_.k4 + kD5 * k_.k5 + kD6 * k_.k6 + kD7 * k7_);
+    dense_.k1 = k1_;
+    return dense_;
+  }
+
+  void Advance(VectorXd* y) {
+    k1_.swap(k7_);  // FSAL
+    y->swap(y1_);
+  }
+
+ private:
+  const OdeRhs& f_;
+  VectorXd y1_, ytmp_, k1_, k7_;
+  Stages k_;
+  DenseStep dense_;
+};
 }  // namespace
 
 const char* Dopri5StatusDescription(Dopri5Status status) {
@@ -130,164 +168,8 @@ const char* Dopri5StatusDescription(Dopri5Status status) {
 
 Dopri5Result IntegrateDopri5(const OdeRhs& f, double t0, const Eigen::VectorXd& y0, double t_final,
                              const Dopri5Options& options, const StepObserver& observer) {
-  Dopri5Result result;
-  result.t_reached = t0;
-  result.y = y0;
-  if (!y0.allFinite() || !std::isfinite(t0) || !std::isfinite(t_final)) {
-    result.status = Dopri5Status::kNonFinite;
-    return result;
-  }
-  const double span = t_final - t0;
-  if (!(span > 0.0) || !(options.rtol > 0.0) || !(options.atol > 0.0)) {
-    // Nothing can be stepped: an empty span or unusable tolerances (callers validate first).
-    result.status = Dopri5Status::kStepUnderflow;
-    return result;
-  }
-  const double rtol = options.rtol, atol = options.atol;
-  const double h_max = options.h_max > 0.0 ? std::min(options.h_max, span) : span;
-  const Eigen::Index n = y0.size();
-
-  VectorXd y = y0, y1(n), ytmp(n), k1(n), k7(n), err(n);
-  Stages k;
-  double t = t0;
-  const auto eval = [&](double tt, const VectorXd& yy, VectorXd* out) {
-    return EvaluateStage(f, tt, yy, out, &result.rhs_evaluations);
-  };
-  if (!eval(t, y, &k1)) {
-    result.status = Dopri5Status::kRhsFailed;
-    return result;
-  }
-
-  // Initial step size (Hairer's heuristic, HINIT in DOPRI5).
-  double h = options.h_initial;
-  if (!(h > 0.0)) {
-    VectorXd sk = (atol + rtol * y.cwiseAbs().array()).matrix();
-    const double dnf = std::sqrt((k1.array() / sk.array()).square().mean());
-    const double dny = std::sqrt((y.array() / sk.array()).square().mean());
-    h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : 0.01 * dny / dnf;
-    h = std::min(h, h_max);
-    ytmp = y + h * k1;
-    double der2 = 0.0;
-    if (eval(t + h, ytmp, &k7)) {
-      der2 = std::sqrt(((k7 - k1).array() / sk.array()).square().mean()) / h;
-    }
-    const double der12 = std::max(std::abs(der2), dnf);
-    const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 0.2);
-    h = std::min({100.0 * h, h1, h_max});
-  }
-  h = std::min(h, h_max);
-
-  DenseStep dense;
-  dense.f = &f;
-  dense.rhs_evaluations = &result.rhs_evaluations;
-  double fac_old = 1e-4;
-  bool last_rejected = false;
-  const double h_floor = 1e-14;  // relative to |t|
-
-  while (true) {
-    if (options.stop != nullptr) {
-      const StopReason reason = options.stop->Check();
-      if (reason == StopReason::kCancelled) {
-        result.status = Dopri5Status::kCancelled;
-        break;
-      }
-      if (reason == StopReason::kDeadline) {
-        result.status = Dopri5Status::kDeadline;
-        break;
-      }
-    }
-    if (result.steps >= options.max_steps) {
-      result.status = Dopri5Status::kStepLimit;
-      break;
-    }
-    // A step is too small only when t + h no longer resolves it (~45 ulp of t), not relative to
-    // the span: a long span (t_final = 1e12) must not forbid the steps its dynamics need (it
-    // stops at max_steps), and a singularity is approached until the step collapses at t.
-    const double h_min = std::max(h_floor * std::abs(t), kTinyStep);
-    bool last = false;
-    if (t + 1.01 * h >= t_final) {
-      h = t_final - t;
-      last = true;
-    }
-
-    // Stages; a failed or non-finite evaluation rejects the step with a smaller h.
-    const bool ok =
-        TakeStages(f, t, y, h, k1, &k, &y1, &ytmp, &result.rhs_evaluations) && eval(t + h, y1, &k7);
-    if (!ok) {
-      ++result.rejected;
-      last_rejected = true;
-      h *= kRhsFailureShrink;
-      if (h < h_min) {
-        result.status = Dopri5Status::kRhsFailed;
-        break;
-      }
-      continue;
-    }
-
-    err = h * (kE1 * k1 + kE3 * k.k3 + kE4 * k.k4 + kE5 * k.k5 + kE6 * k.k6 + kE7 * k7);
-    const double e = ErrorNorm(err, y, y1, rtol, atol, options.error_components);
-    if (!std::isfinite(e)) {
-      ++result.rejected;
-      last_rejected = true;
-      h *= kRhsFailureShrink;
-      if (h < h_min) {
-        result.status = Dopri5Status::kNonFinite;
-        break;
-      }
-      continue;
-    }
-
-    const double fac11 = std::pow(e, kExpo1);
-    if (e <= 1.0) {
-      // Accepted. PI control: h_new = h · safety · err^-expo1 · err_old^beta.
-      fac_old = std::max(e, 1e-4);
-      double fac = fac11 / std::pow(fac_old, kBeta) / kSafety;
-      fac = std::clamp(fac, 1.0 / kFacMax, 1.0 / kFacMin);
-      double h_new = std::min(h / fac, h_max);
-      if (last_rejected) h_new = std::min(h_new, h);
-      last_rejected = false;
-
-      const double t_new = last ? t_final : t + h;
-      if (observer) {
-        dense.t0 = t;
-        dense.t1 = t_new;
-        dense.r1 = y;
-        dense.r2 = y1 - y;
-        dense.r3 = h * k1 - dense.r2;
-        dense.r4 = dense.r2 - h * k7 - dense.r3;
-        dense.r5 = h * (kD1 * k1 + kD3 * k.k3 + kD4 * k.k4 + kD5 * k.k5 + kD6 * k.k6 + kD7 * k7);
-        dense.k1 = k1;
-      }
-      k1.swap(k7);  // FSAL
-      y.swap(y1);
-      t = t_new;
-      ++result.steps;
-      result.t_reached = t;
-      if (observer && !observer(dense)) {
-        result.status = Dopri5Status::kCompleted;
-        break;
-      }
-      if (last) {
-        result.status = Dopri5Status::kCompleted;
-        break;
-      }
-      if (h_new < h_min) {
-        result.status = Dopri5Status::kStepUnderflow;
-        break;
-      }
-      h = h_new;
-    } else {
-      ++result.rejected;
-      h /= std::min(1.0 / kFacMin, fac11 / kSafety);
-      last_rejected = true;
-      if (h < h_min) {
-        result.status = Dopri5Status::kStepUnderflow;
-        break;
-      }
-    }
-  }
-  result.y = y;
-  return result;
+  Dopri5Method method(f, y0.size());
+  return internal::IntegrateAdaptive(method, f, t0, y0, t_final, options, observer);
 }
 
 }  // namespace geodesic
