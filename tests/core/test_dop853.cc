@@ -5,8 +5,11 @@
 #include "integrate/dop853.h"
 
 #include <cmath>
+#include <utility>
 
 #include <gtest/gtest.h>
+
+#include "ode_test_problems.h"
 
 #include "geodesic/integrator.h"
 
@@ -16,24 +19,10 @@ namespace {
 using Eigen::VectorXd;
 using internal::IntegrateDop853;
 
-// Harmonic oscillator x'' = −x as y = (x, v): exact y(t) = (cos t, −sin t) from (1, 0).
-bool Oscillator(double, const VectorXd& y, VectorXd* ydot) {
-  ydot->resize(2);
-  (*ydot)[0] = y[1];
-  (*ydot)[1] = -y[0];
-  return true;
-}
-VectorXd OscillatorExact(double t) { return (VectorXd(2) << std::cos(t), -std::sin(t)).finished(); }
-const VectorXd kY0 = (VectorXd(2) << 1.0, 0.0).finished();
-
-Dopri5Options FixedStep(double h) {
-  Dopri5Options o;
-  o.rtol = 1e6;
-  o.atol = 1e6;
-  o.h_initial = h;
-  o.h_max = h;
-  return o;
-}
+using testing::FixedStep;
+using testing::kY0;
+using testing::Oscillator;
+using testing::OscillatorExact;
 
 TEST(Dop853, FixedStepGlobalErrorIsEighthOrder) {
   const double t_final = 4.0;
@@ -138,6 +127,20 @@ TEST(Dop853, StopsOnTheStopSignal) {
   const Dopri5Result r = IntegrateDop853(Oscillator, 0.0, kY0, 1.0, o);
   EXPECT_EQ(r.status, Dopri5Status::kCancelled);
   EXPECT_EQ(r.steps, 0);
+}
+
+// A long span needs many steps, not smaller ones: the step floor is relative to t (as in
+// Dopri5), so t_final = 1e15 stops at the step limit with a trusted state, never as underflow.
+TEST(Dop853, LongSpanStopsAtTheStepLimitLikeDopri5) {
+  Dopri5Options o;
+  o.max_steps = 2000;
+  for (const auto& [name, r] :
+       {std::pair{"dop853", IntegrateDop853(Oscillator, 0.0, kY0, 1e15, o)},
+        std::pair{"dopri5", IntegrateDopri5(Oscillator, 0.0, kY0, 1e15, o)}}) {
+    EXPECT_EQ(r.status, Dopri5Status::kStepLimit) << name;
+    EXPECT_EQ(r.steps, o.max_steps) << name;
+    EXPECT_LT((r.y - OscillatorExact(r.t_reached)).norm(), 1e-6) << name;
+  }
 }
 
 }  // namespace

@@ -9,30 +9,17 @@
 
 #include <gtest/gtest.h>
 
+#include "ode_test_problems.h"
+
 namespace geodesic {
 namespace {
 
 using Eigen::VectorXd;
 
-// Harmonic oscillator x'' = −x as y = (x, v): exact y(t) = (cos t, −sin t) from (1, 0).
-bool Oscillator(double, const VectorXd& y, VectorXd* ydot) {
-  ydot->resize(2);
-  (*ydot)[0] = y[1];
-  (*ydot)[1] = -y[0];
-  return true;
-}
-VectorXd OscillatorExact(double t) { return (VectorXd(2) << std::cos(t), -std::sin(t)).finished(); }
-const VectorXd kY0 = (VectorXd(2) << 1.0, 0.0).finished();
-
-// Fixed steps: the controller is neutralised by huge tolerances and h_initial = h_max = h.
-Dopri5Options FixedStep(double h) {
-  Dopri5Options o;
-  o.rtol = 1e6;
-  o.atol = 1e6;
-  o.h_initial = h;
-  o.h_max = h;
-  return o;
-}
+using testing::FixedStep;
+using testing::kY0;
+using testing::Oscillator;
+using testing::OscillatorExact;
 
 TEST(Dopri5, FixedStepGlobalErrorIsFifthOrder) {
   const double t_final = 4.0;
