@@ -15,12 +15,7 @@
 // combined in index order.
 
 #include <atomic>
-#include <condition_variable>
-#include <deque>
 #include <functional>
-#include <mutex>
-#include <thread>
-#include <vector>
 
 #include "geodesic/executor.h"
 
@@ -45,24 +40,15 @@ class SlotLender final : public Executor {
   int max_lent() const { return max_lent_.load(); }
 
  private:
-  struct Task {
-    const void* owner;
-    std::function<void()> run;
-  };
   bool TryBorrow() const;
   // Gives the slot back when a request is waiting for it; true when given back.
   bool ReturnIfWanted() const;
-  void HelperLoop();
 
   const std::atomic<int>* owned_;
   const int cap_;
   mutable std::atomic<int> lent_{0};
   mutable std::atomic<int> max_lent_{0};
-  mutable std::mutex mutex_;
-  mutable std::condition_variable wake_;
-  mutable std::deque<Task> queue_;
-  bool stopping_ = false;
-  std::vector<std::thread> helpers_;
+  HelperPool pool_;  // cap - 1 helper threads
 };
 
 }  // namespace geodesic::server

@@ -30,22 +30,36 @@ class SerialExecutor final : public Executor {
   }
 };
 
-/// A fixed pool of worker threads; the calling thread works too, so `threads` is the total
-/// parallelism (threads - 1 workers). ParallelFor may be called from several threads at once and
-/// from inside a task (a caller never waits for a helper that has not started: it withdraws it).
-/// For tests, benchmarks and library users; the server lends its own solve slots instead.
-class ThreadPoolExecutor final : public Executor {
- public:
-  explicit ThreadPoolExecutor(int threads);
-  ~ThreadPoolExecutor() override;
-  ThreadPoolExecutor(const ThreadPoolExecutor&) = delete;
-  ThreadPoolExecutor& operator=(const ThreadPoolExecutor&) = delete;
+/// What a ParallelFor helper asks between tasks, for pools that lend their threads on terms
+/// (the server's solve slots). Both are optional.
+struct HelperTerms {
+  /// Asked by a helper before each task; true makes it stop taking tasks at once (it has then
+  /// settled its own account: `released` is not called for it).
+  std::function<bool()> leave_now;
+  /// Called with n when n helpers are done: each that ran out of tasks, and those withdrawn
+  /// before they started.
+  std::function<void(int n)> released;
+};
 
-  void ParallelFor(int count, const std::function<void(int)>& body) const override;
-  int threads() const { return static_cast<int>(workers_.size()) + 1; }
+/// A fixed set of helper threads shared by concurrent ParallelFor calls: each call works on its
+/// own thread and queues up to `helpers` tasks that claim indices from a shared counter, so a
+/// helper that starts late just finds no work. It may be called from several threads at once and
+/// from inside a task (a caller never waits for a helper that has not started: it withdraws it).
+class HelperPool {
+ public:
+  explicit HelperPool(int threads);
+  ~HelperPool();
+  HelperPool(const HelperPool&) = delete;
+  HelperPool& operator=(const HelperPool&) = delete;
+
+  /// body(i) for every i in [0, count) on the caller and on at most `helpers` pool threads;
+  /// returns when every call has returned.
+  void ParallelFor(int count, int helpers, const std::function<void(int)>& body,
+                   const HelperTerms& terms = {}) const;
+  int size() const { return static_cast<int>(threads_.size()); }
 
  private:
-  void WorkerLoop();
+  void HelperLoop();
 
   mutable std::mutex mutex_;
   mutable std::condition_variable wake_;
@@ -55,7 +69,24 @@ class ThreadPoolExecutor final : public Executor {
   };
   mutable std::deque<Task> queue_;
   bool stopping_ = false;
-  std::vector<std::thread> workers_;
+  std::vector<std::thread> threads_;
+};
+
+/// A fixed pool of worker threads; the calling thread works too, so `threads` is the total
+/// parallelism (threads - 1 workers). ParallelFor may be called from several threads at once and
+/// from inside a task.
+/// For tests, benchmarks and library users; the server lends its own solve slots instead.
+class ThreadPoolExecutor final : public Executor {
+ public:
+  explicit ThreadPoolExecutor(int threads) : pool_(threads - 1) {}
+
+  void ParallelFor(int count, const std::function<void(int)>& body) const override {
+    pool_.ParallelFor(count, count - 1, body);
+  }
+  int threads() const { return pool_.size() + 1; }
+
+ private:
+  HelperPool pool_;
 };
 
 }  // namespace geodesic

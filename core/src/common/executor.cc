@@ -6,20 +6,20 @@
 
 namespace geodesic {
 
-ThreadPoolExecutor::ThreadPoolExecutor(int threads) {
-  for (int i = 1; i < std::max(1, threads); ++i) workers_.emplace_back([this] { WorkerLoop(); });
+HelperPool::HelperPool(int threads) {
+  for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { HelperLoop(); });
 }
 
-ThreadPoolExecutor::~ThreadPoolExecutor() {
+HelperPool::~HelperPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
   }
   wake_.notify_all();
-  for (std::thread& t : workers_) t.join();
+  for (std::thread& t : threads_) t.join();
 }
 
-void ThreadPoolExecutor::WorkerLoop() {
+void HelperPool::HelperLoop() {
   for (;;) {
     std::function<void()> task;
     {
@@ -33,9 +33,9 @@ void ThreadPoolExecutor::WorkerLoop() {
   }
 }
 
-void ThreadPoolExecutor::ParallelFor(int count, const std::function<void(int)>& body) const {
+void HelperPool::ParallelFor(int count, int helpers, const std::function<void(int)>& body,
+                             const HelperTerms& terms) const {
   if (count <= 0) return;
-  // Tasks are claimed from a shared counter, so a helper that starts late just finds no work.
   struct Shared {
     std::atomic<int> next{0};
     int helpers_running = 0;
@@ -43,23 +43,30 @@ void ThreadPoolExecutor::ParallelFor(int count, const std::function<void(int)>& 
     std::condition_variable done;
   };
   auto shared = std::make_shared<Shared>();
-  const auto drain = [shared, count, &body] {
-    for (int i = shared->next.fetch_add(1); i < count; i = shared->next.fetch_add(1)) body(i);
-  };
-  const int helpers = std::min(count - 1, static_cast<int>(workers_.size()));
+  helpers = std::clamp(helpers, 0, std::min(count - 1, size()));
   shared->helpers_running = helpers;
-  {
+  if (helpers > 0) {
     std::lock_guard<std::mutex> lock(mutex_);
     for (int h = 0; h < helpers; ++h) {
-      queue_.push_back({shared.get(), [shared, drain] {
-                          drain();
+      queue_.push_back({shared.get(), [shared, count, &body, &terms] {
+                          bool left = false;
+                          for (;;) {
+                            if (terms.leave_now && terms.leave_now()) {
+                              left = true;
+                              break;
+                            }
+                            const int i = shared->next.fetch_add(1);
+                            if (i >= count) break;
+                            body(i);
+                          }
+                          if (!left && terms.released) terms.released(1);
                           std::lock_guard<std::mutex> inner(shared->mutex);
                           if (--shared->helpers_running == 0) shared->done.notify_all();
                         }});
     }
   }
   wake_.notify_all();
-  drain();
+  for (int i = shared->next.fetch_add(1); i < count; i = shared->next.fetch_add(1)) body(i);
   // Helpers still queued would find no work: withdraw them (a queued helper must never be waited
   // for, or nested calls from every worker would wait on each other).
   {
@@ -68,10 +75,11 @@ void ThreadPoolExecutor::ParallelFor(int count, const std::function<void(int)>& 
         queue_.begin(), queue_.end(), [&shared](const Task& t) { return t.owner == shared.get(); });
     const int removed = static_cast<int>(queue_.end() - withdrawn);
     queue_.erase(withdrawn, queue_.end());
+    if (removed > 0 && terms.released) terms.released(removed);
     std::lock_guard<std::mutex> inner(shared->mutex);
     shared->helpers_running -= removed;
   }
-  // body is borrowed by the started helpers: wait until every one has left it.
+  // body and terms are borrowed by the started helpers: wait until every one has left them.
   std::unique_lock<std::mutex> lock(shared->mutex);
   shared->done.wait(lock, [&shared] { return shared->helpers_running == 0; });
 }
