@@ -16,6 +16,8 @@ packages=(
   # KDL: an independent kinematics/dynamics implementation for the SpatialArm tests and bench
   liborocos-kdl-dev libkdl-parser-dev
   python3-grpcio python3-protobuf python3-scipy python3-numpy python3-yaml
+  # the Python client package (client/python): an offline pip install into a venv
+  python3-venv python3-pip python3-setuptools python3-wheel
   # fuzzing (.ci/fuzz.sh): clang's libFuzzer and sanitizer runtimes; openssl for the TLS tests
   clang-14 libclang-rt-14-dev openssl
 )

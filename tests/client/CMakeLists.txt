@@ -1,4 +1,14 @@
 # End-to-end tests of the CLI against real geodesic_server processes on loopback.
+
+# The Python package's checked-in stubs equal what protoc makes of proto/ now.
+find_program(GEODESIC_GRPC_PYTHON_PLUGIN grpc_python_plugin)
+if(GEODESIC_GRPC_PYTHON_PLUGIN AND TARGET protobuf::protoc)
+  add_test(NAME client.python_stubs
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/client/python/tools/generate_stubs.py
+                   --check --protoc $<TARGET_FILE:protobuf::protoc>
+                   --grpc-python-plugin ${GEODESIC_GRPC_PYTHON_PLUGIN})
+  set_tests_properties(client.python_stubs PROPERTIES TIMEOUT 60 LABELS "client;python")
+endif()
 if(NOT TARGET geodesic_cli OR NOT TARGET geodesic_server)
   return()
 endif()
@@ -10,3 +20,10 @@ foreach(suite Formats CaseACsv Json Svg RealArms TimeOptimal ExitCodes PaperExam
                    $<TARGET_FILE:geodesic_server> ${suite})
   set_tests_properties(client.${suite} PROPERTIES TIMEOUT 300 LABELS client)
 endforeach()
+
+# The Python client package (client/python): installed into a fresh venv and run against real
+# servers, compared with this CLI's numbers.
+add_test(NAME client.python_package
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_package.py
+                 $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
+set_tests_properties(client.python_package PROPERTIES TIMEOUT 300 LABELS "client;python")
