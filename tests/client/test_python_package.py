@@ -235,7 +235,7 @@ class DeadlinesAndCancellation(WithServer):
         """Runs call(), then returns the code the server logged for that request."""
         before = len(requests_logged(self.server))
         call()
-        deadline = time.time() + 10
+        deadline = time.time() + 30
         while time.time() < deadline:  # the server logs a request when its handler ends
             logged = requests_logged(self.server)
             if len(logged) > before:
@@ -276,6 +276,16 @@ class DeadlinesAndCancellation(WithServer):
                 slow_solve(self.client, progress=stop)
 
         self.assertEqual(self.code_of_next_request(call), "CANCELLED")
+
+    def test_event_set_before_the_call(self):
+        event = threading.Event()
+        event.set()
+        before = len(requests_logged(self.server))
+        with self.assertRaises(gc.CancelledError):
+            self.client.metric("planar2r", "kinetic", [0, 0], cancel=event)
+        with self.assertRaises(gc.CancelledError):
+            self.client.shoot(*PAPER["a"][:4], cancel=event)
+        self.assertEqual(len(requests_logged(self.server)), before)  # nothing was sent
 
     def test_unset_event_changes_nothing(self):
         shot = self.client.shoot(*PAPER["a"][:4], cancel=threading.Event())
@@ -319,15 +329,21 @@ class MetricAndRobots(WithServer):
 class RoundRobin(unittest.TestCase):
     def test_requests_spread_over_two_servers(self):
         servers = [e2e.Server(), e2e.Server()]
+        calls = 16
         try:
             target = ",".join(s.address for s in servers)
             with gc.GeodesicClient(target) as client:
                 self.assertTrue(client.target.startswith("ipv4:"))
-                for _ in range(8):
+                for _ in range(calls):
                     self.assertTrue(client.shoot(*PAPER["a"][:4], samples=5).completed)
-            counts = [len(requests_logged(s)) for s in servers]
-            self.assertEqual(sum(counts), 8)
-            self.assertTrue(all(n >= 2 for n in counts), counts)
+            deadline = time.time() + 30
+            while time.time() < deadline:  # each server logs a request when its handler ends
+                counts = [len(requests_logged(s)) for s in servers]
+                if sum(counts) == calls:
+                    break
+                time.sleep(0.05)
+            self.assertEqual(sum(counts), calls)
+            self.assertTrue(all(n >= 3 for n in counts), counts)  # round-robin: about 8 each
         finally:
             for s in servers:
                 s.stop()

@@ -16,7 +16,8 @@ from geodesic_client.datatypes import (
     BatchItem, BatchResult, MetricResult, MetricSpec, Progress, RobotInfo, RobotSpec,
     ShootResult, SolveOptions, SolveResult, TimeOptimal, metric_proto, robot_proto,
     solve_options_proto, time_optimal_proto)
-from geodesic_client.errors import ServerInternalError, UnavailableError, error_from_rpc
+from geodesic_client.errors import (CancelledError, ServerInternalError, UnavailableError,
+                                    error_from_rpc)
 
 __all__ = ["GeodesicClient", "DEFAULT_SERVER", "DEFAULT_TIMEOUT"]
 
@@ -25,6 +26,11 @@ DEFAULT_TIMEOUT = 30.0  # seconds per call, as the CLI's --deadline
 _CANCEL_POLL_SECONDS = 0.02
 
 Vector = Sequence[float]
+
+
+def _check_not_cancelled(event: Optional[threading.Event]) -> None:
+    if event is not None and event.is_set():
+        raise CancelledError(grpc.StatusCode.CANCELLED, "cancelled before the call was sent")
 
 
 def _floats(values: Iterable[float]) -> List[float]:
@@ -64,6 +70,8 @@ class _CancelWatch:
         self._thread = None
         if event is None:
             return
+        if event.is_set():
+            call.cancel()
         self._done = threading.Event()
         call.add_done_callback(lambda _: self._done.set())
 
@@ -157,6 +165,7 @@ class GeodesicClient:
 
         An exception raised by on_message (e.g. a progress callback) cancels the call and
         propagates unchanged."""
+        _check_not_cancelled(cancel)
         call = method(request, timeout=self.timeout if timeout is None else timeout,
                       metadata=self._metadata)
         watch = _CancelWatch(call, cancel)
@@ -172,6 +181,7 @@ class GeodesicClient:
             watch.close()
 
     def _unary(self, method, request, timeout, cancel):
+        _check_not_cancelled(cancel)
         future = method.future(request, timeout=self.timeout if timeout is None else timeout,
                                metadata=self._metadata)
         watch = _CancelWatch(future, cancel)
