@@ -20,6 +20,7 @@ is imported from the venv and not from the source tree. Then:
 
 import csv
 import io
+import json
 import math
 import os
 import re
@@ -126,8 +127,10 @@ class PaperCases(WithServer):
         for case, (robot, metric, q0, qd0, t_final) in PAPER.items():
             with self.subTest(case=case):
                 # The CLI's --example uses the same inputs (its request, printed as JSON).
-                request = __import__("json").loads(cli("shoot", "--example", case,
-                                                       "--print-request"))
+                request = json.loads(cli("shoot", "--example", case, "--print-request"))
+                self.assertEqual(request["robot"]["builtinName"], robot)
+                self.assertEqual(request["metric"]["kind"],
+                                 "METRIC_KIND_" + metric.upper().replace("-", "_"))
                 self.assertEqual(request["q0"], q0)
                 self.assertEqual(request["qd0"], qd0)
                 self.assertEqual(request["tFinal"], t_final)
@@ -143,8 +146,7 @@ class PaperCases(WithServer):
     def test_solve_matches_the_cli(self):
         for case in ("a", "c"):
             with self.subTest(case=case):
-                request = __import__("json").loads(cli("solve", "--example", case,
-                                                       "--print-request"))
+                request = json.loads(cli("solve", "--example", case, "--print-request"))
                 robot, metric, q0, qd0, _ = PAPER[case]
                 header, rows = cli_csv("solve", "--example", case, "--server",
                                        self.server.address)
