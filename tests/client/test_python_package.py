@@ -122,6 +122,22 @@ class Installed(unittest.TestCase):
         self.assertTrue(hasattr(grpc, "insecure_channel"), "grpc is grpcio, not shadowed")
 
 
+class Targets(unittest.TestCase):
+    """Server strings become gRPC targets as the CLI's ResolveTarget makes them."""
+
+    def test_resolve_target(self):
+        resolve = gc.channel.resolve_target
+        self.assertEqual(resolve("localhost:5"), "localhost:5")
+        self.assertEqual(resolve("127.0.0.1:5,localhost:6"), "ipv4:127.0.0.1:5,127.0.0.1:6")
+        self.assertEqual(resolve("[::1]:5,[::1]:6"), "ipv6:[::1]:5,[::1]:6")
+        self.assertEqual(resolve("dns:///geodesic:50051"), "dns:///geodesic:50051")
+        for bad, entry in (("a:1,b", "entry 1 ('b')"), ("a:0", "entry 0"), ("", "empty")):
+            with self.subTest(bad=bad):
+                with self.assertRaises(ValueError) as caught:
+                    resolve(bad)
+                self.assertIn(entry, str(caught.exception))
+
+
 class PaperCases(WithServer):
     def test_shoot_matches_the_cli(self):
         for case, (robot, metric, q0, qd0, t_final) in PAPER.items():
@@ -388,6 +404,30 @@ class TlsAndToken(unittest.TestCase):
                     with self.assertRaises(gc.UnauthenticatedError):
                         c.shoot(*PAPER["a"][:4])
 
+    def test_mutual_tls(self):
+        d = self.dir.name
+        key = ["-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"]
+        for args in (["req", *key, "-keyout", "client.key", "-out", "client.csr",
+                      "-subj", "/CN=planner"],
+                     ["x509", "-req", "-in", "client.csr", "-CA", "ca.crt", "-CAkey", "ca.key",
+                      "-CAcreateserial", "-days", "2", "-out", "client.crt"]):
+            subprocess.run(["openssl", *args], cwd=d, check=True, capture_output=True)
+        server = e2e.Server("--tls-cert", os.path.join(d, "server.crt"),
+                            "--tls-key", os.path.join(d, "server.key"), "--tls-client-ca", self.ca)
+        try:
+            with gc.GeodesicClient(server.address, tls_ca=self.ca,
+                                   tls_cert=os.path.join(d, "client.crt"),
+                                   tls_key=os.path.join(d, "client.key")) as c:
+                self.assertTrue(c.shoot(*PAPER["a"][:4]).completed)
+            with gc.GeodesicClient(server.address, tls_ca=self.ca) as c:  # no certificate
+                with self.assertRaises(gc.GeodesicError):
+                    c.robots(timeout=3)
+            with self.assertRaises(ValueError):  # a certificate needs its key
+                gc.GeodesicClient(server.address, tls_ca=self.ca,
+                                  tls_cert=os.path.join(d, "client.crt"))
+        finally:
+            server.stop()
+
     def test_plaintext_is_refused(self):
         with gc.GeodesicClient(self.server.address, token="py-token-7") as c:
             with self.assertRaises(gc.GeodesicError) as caught:
@@ -433,6 +473,7 @@ if __name__ == "__main__":
     import cli_e2e_test as e2e
     import numpy as np
     import geodesic_client as gc
+    import geodesic_client.channel  # noqa: F401 (gc.channel in Targets)
     import geodesic_client.errors  # noqa: F401 (gc.errors in the import check)
     e2e.CLI, e2e.SERVER = CLI, SERVER
     unittest.main(argv=[sys.argv[0]] + sys.argv[3:], verbosity=2)
