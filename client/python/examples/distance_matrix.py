@@ -31,7 +31,7 @@ def greedy_tour(distances: np.ndarray) -> list:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--server", default="127.0.0.1:50051",
                         help="host:port, a comma-separated list (round-robin), or dns:///...")
     parser.add_argument("--tls-ca", help="CA of the server certificate (TLS)")

@@ -46,7 +46,7 @@ def plot(shot, path, file_name):
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--server", default="127.0.0.1:50051")
     parser.add_argument("--out", default=".", help="output directory")
     args = parser.parse_args()
