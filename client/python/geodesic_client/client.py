@@ -70,8 +70,6 @@ class _CancelWatch:
         self._thread = None
         if event is None:
             return
-        if event.is_set():
-            call.cancel()
         self._done = threading.Event()
         call.add_done_callback(lambda _: self._done.set())
 
