@@ -1,5 +1,7 @@
 #include "svg_plot.h"
 
+#include "svg_time_law.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -233,6 +235,10 @@ void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, dou
 
 }  // namespace
 
+const char* PaletteColor(int i) {
+  return kPalette[((i % kPaletteSize) + kPaletteSize) % kPaletteSize];
+}
+
 std::string RenderSvg(const std::string& title, const std::vector<PlotPanel>& panels, int columns,
                       int panel_width, int panel_height) {
   columns = std::max(1, columns);
@@ -346,6 +352,7 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
   for (const TrajectoryPoint& p : trajectory.points) s.y.push_back(p.speed);
   speed.series.push_back(std::move(s));
   panels.push_back(std::move(speed));
+  for (PlotPanel& panel : TimeLawPanels(trajectory)) panels.push_back(std::move(panel));
   return panels;
 }
 
@@ -353,7 +360,7 @@ int ExpectedCurveCount(const Trajectory& trajectory) {
   int count = 2 * trajectory.dof + 1;
   const int views = trajectory.spatial ? 2 : 1;
   if (trajectory.has_end_effector()) count += views * (trajectory.baseline_ee.empty() ? 1 : 2);
-  return count;
+  return count + TimeLawCurveCount(trajectory);
 }
 
 bool WriteTrajectorySvg(const Trajectory& trajectory, const std::string& title,

@@ -12,6 +12,9 @@
 
 namespace geodesic::cli {
 
+/// The figures' colour cycle (matplotlib's tab10): colour i modulo 10.
+const char* PaletteColor(int i);
+
 struct PlotSeries {
   std::string label;  ///< legend text
   std::string id;     ///< data-series attribute, e.g. "q0", "baseline-ee"

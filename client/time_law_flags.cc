@@ -89,6 +89,9 @@ bool BuildTimeOptimal(const TimeOptimalFlags& flags, const ModelOptions& model, 
   to->set_start_path_speed(flags.start_path_speed);
   to->set_end_path_speed(flags.end_path_speed);
   to->set_grid_intervals(flags.grid_intervals);
+  // A plot draws the phase plane.
+  const CLI::Option* plot = app.get_option_no_throw("--plot");
+  to->set_include_phase_plane(plot != nullptr && plot->count() > 0);
   return true;
 }
 
@@ -142,6 +145,14 @@ void WriteActiveConstraints(const v1::TimeLaw& law, const Trajectory& trajectory
 void SetTimeLawLimits(const v1::TimeLaw& law, Trajectory* trajectory) {
   trajectory->max_velocity.assign(law.max_velocity().begin(), law.max_velocity().end());
   trajectory->max_acceleration.assign(law.max_acceleration().begin(), law.max_acceleration().end());
+  const v1::PhasePlane& phase = law.phase_plane();
+  PhasePlaneData& to = trajectory->phase_plane;
+  to.s.assign(phase.s().begin(), phase.s().end());
+  to.sdot.assign(phase.sdot().begin(), phase.sdot().end());
+  to.grid_s.assign(phase.grid_s().begin(), phase.grid_s().end());
+  to.velocity_limit.assign(phase.velocity_limit().begin(), phase.velocity_limit().end());
+  to.controllable_limit.assign(phase.controllable_limit().begin(),
+                               phase.controllable_limit().end());
 }
 
 }  // namespace geodesic::cli

@@ -41,7 +41,8 @@ SummaryLines TimeLawLines(const geodesic::v1::TimeLaw& law, const Trajectory& tr
 void WriteActiveConstraints(const geodesic::v1::TimeLaw& law, const Trajectory& trajectory,
                             std::ostream& out);
 
-/// Copies the applied velocity and acceleration limits into the trajectory (for the plots).
+/// Copies the applied velocity and acceleration limits and the phase plane into the trajectory
+/// (for the plots).
 void SetTimeLawLimits(const geodesic::v1::TimeLaw& law, Trajectory* trajectory);
 
 /// True when the time law produced no trajectory (an infeasible boundary speed etc.).

@@ -21,6 +21,13 @@ struct TrajectoryPoint {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// A time-optimal law in the phase plane (TimeLaw.phase_plane): ṡ(s) of the trajectory and, on
+/// grid points, the velocity limit and the top of the controllable set (1/s).
+struct PhasePlaneData {
+  std::vector<double> s, sdot;
+  std::vector<double> grid_s, velocity_limit, controllable_limit;
+};
+
 struct Trajectory {
   int dof = 0;
   /// Joint names and units ("rad", "m") in the order of q, from the answer's chain info; empty
@@ -35,6 +42,8 @@ struct Trajectory {
   /// Time-optimal answers: the joint limits applied (rad/s, rad/s²; dof entries, else empty),
   /// drawn as bands in the plots.
   std::vector<double> max_velocity, max_acceleration;
+  /// Time-optimal answers asked with a plot: the phase plane (else empty).
+  PhasePlaneData phase_plane;
 
   bool has_end_effector() const { return !points.empty() && std::isfinite(points.front().ee[0]); }
   /// Name of joint i: its model name, or "q<i>" when unknown.

@@ -182,6 +182,7 @@ TimeScaling TimeScalingFromProto(const v1::TimeScaling& scaling) {
       spec.options.start_path_speed = t.start_path_speed();
       spec.options.end_path_speed = t.end_path_speed();
       if (t.grid_intervals() != 0) spec.options.grid_intervals = t.grid_intervals();
+      spec.phase_plane = t.include_phase_plane();
       return TimeScaling::TimeOptimal(std::move(spec));
     }
     case v1::TimeScaling::SPEC_NOT_SET:
@@ -259,6 +260,18 @@ void TimeLawToProto(const TimeLawReport& report, v1::TimeLaw* out) {
   out->mutable_max_acceleration()->Add(l.max_acceleration.data(),
                                        l.max_acceleration.data() + l.max_acceleration.size());
   out->mutable_max_jerk()->Add(l.max_jerk.data(), l.max_jerk.data() + l.max_jerk.size());
+  const PhasePlane& phase = report.phase_plane;
+  if (phase.s.empty()) return;
+  v1::PhasePlane* p = out->mutable_phase_plane();
+  const auto copy = [](const std::vector<double>& from,
+                       google::protobuf::RepeatedField<double>* to) {
+    to->Add(from.begin(), from.end());
+  };
+  copy(phase.s, p->mutable_s());
+  copy(phase.sdot, p->mutable_sdot());
+  copy(phase.grid_s, p->mutable_grid_s());
+  copy(phase.velocity_limit, p->mutable_velocity_limit());
+  copy(phase.controllable_limit, p->mutable_controllable_limit());
 }
 
 StatusOr<TwoPointSearch> SearchFromProto(v1::TwoPointSearch search) {

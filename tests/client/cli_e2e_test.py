@@ -331,6 +331,54 @@ class TimeOptimal(WithServer):
         for i in (1, 2):
             self.assertAlmostEqual(rows[-1][i], plain[-1][i], delta=1e-9)
 
+    def test_plot_draws_the_limit_bands_and_the_phase_plane(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "t.svg")
+            self.solve("table", "--plot", path)
+            _, cs = curves(path)
+            by_id = {c.get("data-series"): c for c in cs}
+            for band in ("qd-ratiolimit-upper", "qd-ratiolimit-lower", "qdd-ratiolimit-upper",
+                         "qdd-ratiolimit-lower"):
+                self.assertIn(band, by_id)
+            for i in range(2):
+                self.assertIn(f"qd-ratio{i}", by_id)
+                self.assertIn(f"qdd-ratio{i}", by_id)
+            for curve in ("phase-profile", "phase-velocity-limit", "phase-controllable-limit"):
+                self.assertIn(curve, by_id)
+            # In pixels, y grows downwards: the profile lies on or under the controllable limit,
+            # which lies on or under the velocity limit (same panel, same scale), and the ratio
+            # curves stay within their bands. The limit curves are drawn through thinned grid
+            # points, so the profile (sampled in time) may cross their chords by a pixel where it
+            # touches them; core checks the exact inequalities on the grid.
+            def points(series):
+                return [tuple(map(float, p.split(","))) for p in by_id[series].get("points").split()]
+
+            def top_at(series, x):  # the curve's pixel y at pixel x (linear between points)
+                pts = points(series)[1:-1]  # not the end chords, under ṡ ~ √s and ~ √(1 - s)
+                for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+                    if x0 <= x <= x1 and x1 > x0:
+                        return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+                return None
+
+            for x, y in points("phase-profile")[1:-1]:
+                limit = top_at("phase-controllable-limit", x)
+                if limit is not None:
+                    self.assertGreaterEqual(y, limit - 1.0)
+            for x, y in points("phase-controllable-limit"):
+                cap = top_at("phase-velocity-limit", x)
+                if cap is not None:
+                    self.assertGreaterEqual(y, cap - 1.0)
+            upper = points("qd-ratiolimit-upper")[0][1]
+            lower = points("qd-ratiolimit-lower")[0][1]
+            for i in range(2):
+                for _, y in points(f"qd-ratio{i}"):
+                    self.assertTrue(upper - 1.0 <= y <= lower + 1.0)
+        # Without a plot the answer carries no phase plane (TimeOptimal.include_phase_plane).
+        request = json.loads(self.cli("solve", "--example", "a", "--time-optimal",
+                                      "--max-velocity", "1,1.5", "--max-acceleration", "2,3",
+                                      "--print-request").stdout)
+        self.assertFalse(request["timeScaling"]["timeOptimal"].get("includePhasePlane", False))
+
     def test_joint_trajectory_json_round_trips_the_csv(self):
         header, rows = read_csv(self.solve("csv"))
         doc = json.loads(self.solve("joint-trajectory"))

@@ -475,6 +475,37 @@ TEST(TimeOptimalStructure, SomeLimitIsActiveAlmostEverywhere) {
   EXPECT_GT(velocity + acceleration, 0.95 * N);
 }
 
+// The phase plane: the profile stays under the controllable set's top, which stays under the
+// velocity limit; a time-optimal profile touches its limit curve (else it could go faster), and
+// independently of the reachability code, the velocity limit is min_i v_i/|q'_i(s)|.
+TEST(TimeOptimalStructure, PhasePlaneProfileRidesTheControllableLimit) {
+  const auto path = testing::RandomTrigPath(7, 3, 11);
+  const KinematicLimits limits = WithoutJerk(SevenJointLimits());
+  const StatusOr<TimeOptimalTrajectory> r = TimeOptimalScaling(path, limits, Options(1000));
+  ASSERT_THAT(r, IsOk());
+  const size_t points = r->grid.size();
+  ASSERT_EQ(r->velocity_limit.size(), points);
+  ASSERT_EQ(r->controllable_limit.size(), points);
+  double closest = 0.0;
+  VectorXd q, dq, ddq;
+  for (size_t k = 0; k < points; ++k) {
+    path->Evaluate(r->grid[k], &q, &dq, &ddq);
+    double cap = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < dq.size(); ++i) {
+      if (dq[i] != 0.0) cap = std::min(cap, limits.max_velocity[i] / std::abs(dq[i]));
+    }
+    EXPECT_NEAR(r->velocity_limit[k], cap, 1e-12 * cap) << "k = " << k;
+    EXPECT_LE(r->controllable_limit[k], r->velocity_limit[k] * (1 + 1e-12)) << "k = " << k;
+    EXPECT_LE(r->path_speed[k], r->controllable_limit[k] * (1 + 1e-9)) << "k = " << k;
+    if (r->controllable_limit[k] > 0.0) {
+      closest = std::max(closest, r->path_speed[k] / r->controllable_limit[k]);
+    }
+  }
+  EXPECT_GT(closest, 1.0 - 1e-9);
+  EXPECT_EQ(r->path_speed.front(), 0.0);  // rest to rest
+  EXPECT_EQ(r->path_speed.back(), 0.0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Infeasible boundary speeds are outcomes (no trajectory), not errors.
 TEST(TimeOptimalOutcome, InfeasibleBoundarySpeedsAreReported) {

@@ -25,6 +25,7 @@ namespace geodesic {
 struct TimeOptimalSpec {
   KinematicLimits limits;
   TimeOptimalOptions options;
+  bool phase_plane = false;  ///< fill TimeLawReport::phase_plane
 };
 
 /// The time law of a sampled answer: exactly one of a duration > 0, a metric speed > 0, or
@@ -67,6 +68,16 @@ struct ActiveSegment {
   int joint = -1;
 };
 
+/// A time-optimal law in the phase plane (path speed ṡ against the path parameter s), thinned
+/// to at most kMaxPoints points per curve.
+struct PhasePlane {
+  static constexpr int kMaxPoints = 1001;
+  /// The delivered law at evenly spaced times: s in [0, 1] and ṡ (1/s).
+  std::vector<double> s, sdot;
+  /// At grid points grid_s: TimeOptimalTrajectory's velocity_limit and controllable_limit.
+  std::vector<double> grid_s, velocity_limit, controllable_limit;
+};
+
 /// What the time law did.
 struct TimeLawReport {
   std::string law;        ///< "duration", "metric_speed" or "time_optimal"
@@ -80,6 +91,7 @@ struct TimeLawReport {
   std::vector<ActiveSegment> active;
   int grid_intervals = 0;
   KinematicLimits limits;  ///< the limits applied
+  PhasePlane phase_plane;  ///< time-optimal with a trajectory and spec.phase_plane only
 };
 
 /// A path sampled under a time law: samples with q, q̇, q̈ (and metric speed, end effector), and

@@ -219,6 +219,13 @@ struct TimeOptimalTrajectory {
   std::vector<double> grid;
   std::vector<double> path_speed;
   std::vector<double> path_acceleration;
+  /// The phase plane's limit curves on the grid (N + 1 entries each, 1/s, finite), of the
+  /// velocity/acceleration problem that was solved (with its tightening): velocity_limit is
+  /// min_i v_i/|q'_i(s_k)| (the largest ṡ the velocity limits allow), controllable_limit the top
+  /// of the controllable set K_k (the largest ṡ at s_k from which the end is still reached
+  /// within the limits, TOPP-RA's backward pass). Empty without a trajectory.
+  std::vector<double> velocity_limit;
+  std::vector<double> controllable_limit;
   /// Per grid interval (N entries), measured on the delivered trajectory at the checked points
   /// in the interval (for the velocity/acceleration optimum: both one-sided values at its ends,
   /// where the binding limit holds with equality; with jerk limits the refinement's margins

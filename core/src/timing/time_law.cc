@@ -3,6 +3,7 @@
 
 #include "geodesic/time_law.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -106,6 +107,32 @@ void FinishSamples(const Metric& metric, std::vector<Sample>* samples) {
   AttachEndEffector(metric, samples);
 }
 
+PhasePlane PhasePlaneOf(const TimeOptimalTrajectory& t) {
+  PhasePlane out;
+  const int points = PhasePlane::kMaxPoints;
+  for (int i = 0; i < points; ++i) {
+    const double time = t.duration * i / (points - 1);
+    const PathTimeLaw::State state = t.time_law.Evaluate(time);
+    out.s.push_back(state.s);
+    out.sdot.push_back(state.sd);
+  }
+  const int grid_points = static_cast<int>(t.grid.size());
+  if (grid_points == 0 || t.velocity_limit.size() != t.grid.size() ||
+      t.controllable_limit.size() != t.grid.size()) {
+    return out;
+  }
+  // Every stride-th grid point, and the last.
+  const int stride = std::max(1, (grid_points + points - 2) / (points - 1));
+  for (int k = 0;; k += stride) {
+    k = std::min(k, grid_points - 1);
+    out.grid_s.push_back(t.grid[k]);
+    out.velocity_limit.push_back(t.velocity_limit[k]);
+    out.controllable_limit.push_back(t.controllable_limit[k]);
+    if (k == grid_points - 1) break;
+  }
+  return out;
+}
+
 }  // namespace
 
 Status TimeScaling::Validate() const {
@@ -199,6 +226,7 @@ StatusOr<TimedPath> SampleTimeLaw(const Metric& metric, const GeometricPathPtr& 
   }
   if (!scaled->has_trajectory()) return out;  // the outcome is the news; no samples
   report.duration = scaled->duration;
+  if (scaling.time_optimal->phase_plane) report.phase_plane = PhasePlaneOf(*scaled);
   StatusOr<std::vector<TimeOptimalSample>> samples = scaled->Sample(sampling);
   if (!samples.ok()) return samples.status();
   out.samples.reserve(samples->size());

@@ -379,6 +379,12 @@ StatusOr<TimeOptimalTrajectory> ScaleWithinLimits(
   for (int k = 0; k <= N; ++k) r.path_speed[k] = std::sqrt(va.x[k]) / lambda;
   r.path_acceleration = va.u;
   for (double& u : r.path_acceleration) u /= lambda * lambda;
+  r.velocity_limit.resize(N + 1);
+  r.controllable_limit.resize(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    r.velocity_limit[k] = std::sqrt(grid.speed_cap[k]);
+    r.controllable_limit[k] = std::sqrt(std::max(va.hi[k], 0.0)) / lambda;
+  }
   ReportChecks(refined.checks, refined.scale, per_interval, lambda, &r);
   const std::string detail =
       dense ? FormatDouble(r.duration / r.grid_duration) +
