@@ -164,6 +164,7 @@ StatusOr<Sampling> SamplingFromProto(const v1::Sampling& sampling, const Service
       break;
   }
   out.max_samples = limits.max_samples;
+  out.chain_points = sampling.include_chain_points();
   return out;
 }
 
@@ -639,6 +640,8 @@ void SampleToProto(const Sample& sample, v1::Sample* out) {
   out->mutable_qdd()->Add(sample.qdd.data(), sample.qdd.data() + sample.qdd.size());
   PointToProto(sample.ee, out->mutable_ee());
   out->set_speed_sq(sample.speed_sq);
+  out->mutable_chain_points()->Reserve(static_cast<int>(sample.chain_points.size()));
+  for (const Eigen::Vector3d& p : sample.chain_points) PointToProto(p, out->add_chain_points());
 }
 
 void MatrixToProto(const MatrixXd& m, v1::Matrix* out) {

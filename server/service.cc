@@ -338,8 +338,9 @@ grpc::Status GeodesicServiceImpl::Shoot(grpc::ServerContext* context,
     batch = *b;
     StatusOr<ShootInput> in = ShootFromProto(*request, limits_);
     if (!in.ok()) return in.status();
-    *answer_bytes = EstimateAnswerBytes(SampleCountBound(in->problem.sampling, in->problem.t_final),
-                                        call.model.metric->dim());
+    *answer_bytes =
+        EstimateAnswerBytes(SampleCountBound(in->problem.sampling, in->problem.t_final),
+                            call.model.metric->dim(), in->problem.sampling.chain_points);
     return ShootingSolver::Create(*call.model.metric, std::move(in->problem), in->settings);
   };
   const auto run = [&](Call& call, const ShootingSolver& solver, Stream& stream) -> grpc::Status {
@@ -378,9 +379,9 @@ grpc::Status GeodesicServiceImpl::SolveTwoPoint(
     if (in->problem.sampling) {
       *answer_bytes = EstimateAnswerBytes(
           SampleCountBound(*in->problem.sampling, in->problem.time_scaling.duration),
-          call.model.metric->dim());
+          call.model.metric->dim(), in->problem.sampling->chain_points);
     } else {
-      *answer_bytes = EstimateAnswerBytes(0, call.model.metric->dim());
+      *answer_bytes = EstimateAnswerBytes(0, call.model.metric->dim(), false);
     }
     return TwoPointSolver::Create(*call.model.metric, std::move(in->problem), in->settings);
   };
@@ -439,7 +440,8 @@ grpc::Status GeodesicServiceImpl::SolveTwoPointBatch(
         in->base.sampling ? SampleCountBound(*in->base.sampling, in->base.time_scaling.duration)
                           : 0;
     *answer_bytes = EstimateBatchMessageBytes(std::min<long>(in->count, in->batch_size), samples,
-                                              call.model.metric->dim());
+                                              call.model.metric->dim(),
+                                              in->base.sampling && in->base.sampling->chain_points);
     return in;
   };
   const auto run = [&](Call& call, const BatchInput& batch, Stream& stream) -> grpc::Status {

@@ -33,20 +33,25 @@ namespace {
 
 // Per sample: t, speed_sq (9 bytes each), q, qd and qdd packed (8 per entry + 3 of tag and
 // length each), ee (3 × 9 + 2), the sample's own tag and length (<= 4); generous rounding up.
-std::int64_t SampleBytes(int dof) { return 24 * std::int64_t{dof} + 80; }
+// With chain points: at most dof + 2 of them, each a Point3 of 3 × 9 bytes with tag and length.
+std::int64_t SampleBytes(int dof, bool chain_points) {
+  const std::int64_t chain = chain_points ? 32 * (std::int64_t{dof} + 2) : 0;
+  return 24 * std::int64_t{dof} + 80 + chain;
+}
 
 }  // namespace
 
-std::int64_t EstimateBatchMessageBytes(std::int64_t items, std::int64_t samples_per_item, int dof) {
+std::int64_t EstimateBatchMessageBytes(std::int64_t items, std::int64_t samples_per_item, int dof,
+                                       bool chain_points) {
   // Per item: the fixed fields and an error or outcome message (4 KiB), v0 and wrap, and a
   // search report of at most 16 geodesics (length, wrap, v0, residual, start).
   const std::int64_t per_item = 4096 + 24 * std::int64_t{dof} + 16 * (24 * std::int64_t{dof} + 96) +
-                                samples_per_item * SampleBytes(dof);
+                                samples_per_item * SampleBytes(dof, chain_points);
   return items * per_item + 64;
 }
 
-std::int64_t EstimateAnswerBytes(std::int64_t samples, int dof) {
-  const std::int64_t per_sample = SampleBytes(dof);
+std::int64_t EstimateAnswerBytes(std::int64_t samples, int dof, bool chain_points) {
+  const std::int64_t per_sample = SampleBytes(dof, chain_points);
   // The summary: fixed fields, message, v0/q1_target/wrap and a 101-sample baseline.
   const std::int64_t summary = 16 * 1024 + 101 * (8 * std::int64_t{dof} + 48);
   return samples * per_sample + summary;

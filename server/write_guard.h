@@ -56,12 +56,14 @@ class OutputReservation {
 };
 
 /// Upper estimate of the encoded size of `samples` trajectory samples of `dof` joints, with the
-/// summary (a 101-sample baseline included).
-std::int64_t EstimateAnswerBytes(std::int64_t samples, int dof);
+/// summary (a 101-sample baseline included); `chain_points`: each sample carries the arm's stick
+/// figure (Sampling.include_chain_points).
+std::int64_t EstimateAnswerBytes(std::int64_t samples, int dof, bool chain_points);
 
 /// Upper estimate of one SolveTwoPointBatch message of `items` items, each with its search
 /// report and `samples_per_item` samples of `dof` joints.
-std::int64_t EstimateBatchMessageBytes(std::int64_t items, std::int64_t samples_per_item, int dof);
+std::int64_t EstimateBatchMessageBytes(std::int64_t items, std::int64_t samples_per_item, int dof,
+                                       bool chain_points);
 
 /// Ends calls whose pending Write the client has not taken within `timeout`. One thread for the
 /// whole server; Arm/Disarm around each Write. Thread-safe.

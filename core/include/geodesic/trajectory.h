@@ -19,6 +19,9 @@ struct Sample {
   double speed_sq = 0.0;  ///< q̇ᵀ g(q) q̇, the (squared) metric speed; constant along a geodesic
   Eigen::Vector3d ee = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   ///< end-effector position when a robot is known (AttachEndEffector), NaN otherwise
+  /// The arm's stick figure at q (Robot::ChainPoints: base, joint origins, end effector last)
+  /// when the sampling asked for it (Sampling::chain_points) and a robot is known; else empty.
+  std::vector<Eigen::Vector3d> chain_points;
 };
 
 /// Where to sample over [0, T]: either `count` equally spaced times including both ends
@@ -29,6 +32,8 @@ struct Sampling {
   double step = 0.0;
   /// Cap on the number of samples (a per-request cap: the server sets its own, <= kMaxSamples).
   long max_samples = kMaxSamples;
+  /// Also fill Sample::chain_points (AttachChainPoints).
+  bool chain_points = false;
 
   static Sampling Count(int n) { return Sampling{n, 0.0}; }
   static Sampling Step(double h) { return Sampling{0, h}; }
@@ -45,5 +50,10 @@ struct Sampling {
 
 /// Fills Sample::ee from the forward kinematics of the metric's robot (none: left NaN).
 void AttachEndEffector(const Metric& metric, std::vector<Sample>* samples);
+
+/// Fills Sample::chain_points from the metric's robot (Robot::ChainPoints) when
+/// sampling.chain_points is set; otherwise, or without a robot, leaves them empty.
+void AttachChainPoints(const Metric& metric, const Sampling& sampling,
+                       std::vector<Sample>* samples);
 
 }  // namespace geodesic

@@ -80,4 +80,13 @@ void AttachEndEffector(const Metric& metric, std::vector<Sample>* samples) {
   }
 }
 
+void AttachChainPoints(const Metric& metric, const Sampling& sampling,
+                       std::vector<Sample>* samples) {
+  const Robot* robot = metric.robot();
+  if (robot == nullptr || !sampling.chain_points) return;
+  for (Sample& s : *samples) {
+    if (s.q.size() == robot->dof()) s.chain_points = robot->ChainPoints(s.q);
+  }
+}
+
 }  // namespace geodesic

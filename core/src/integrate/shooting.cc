@@ -234,7 +234,8 @@ ShootingResult ShootingSolver::Run(const StopSignal* stop) const {
       break;
   }
   AttachEndEffector(metric, &result.samples);
-  if (p.time_scaling) Retime(metric, p, stop, &result);
+  AttachChainPoints(metric, p.sampling, &result.samples);
+  if (p.time_scaling) Retime(metric, p, stop, &result);  // resamples, chain points included
   // The paper's comparison (Fig. 3b): joint interpolation to where the geodesic went.
   if (p.baseline_samples > 0 && result.samples.size() >= 2) {
     StatusOr<BaselineResult> baseline =

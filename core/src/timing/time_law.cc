@@ -96,7 +96,7 @@ std::vector<Sample> UniformSamples(const GeometricPath& path, double duration,
   return samples;
 }
 
-void FinishSamples(const Metric& metric, std::vector<Sample>* samples) {
+void FinishSamples(const Metric& metric, const Sampling& sampling, std::vector<Sample>* samples) {
   MetricEval eval;
   eval.Resize(metric.dim(), 0);
   for (Sample& s : *samples) {
@@ -104,6 +104,7 @@ void FinishSamples(const Metric& metric, std::vector<Sample>* samples) {
     s.speed_sq = s.qd.dot(eval.g * s.qd);
   }
   AttachEndEffector(metric, samples);
+  AttachChainPoints(metric, sampling, samples);
 }
 
 }  // namespace
@@ -172,7 +173,7 @@ StatusOr<TimedPath> SampleTimeLaw(const Metric& metric, const GeometricPathPtr& 
     out.report.law = scaling.duration > 0.0 ? "duration" : "metric_speed";
     out.report.duration = *duration;
     out.samples = UniformSamples(*path, *duration, sampling.Times(*duration));
-    FinishSamples(metric, &out.samples);
+    FinishSamples(metric, sampling, &out.samples);
     return out;
   }
   StatusOr<KinematicLimits> limits = ResolveLimits(metric, *scaling.time_optimal);
@@ -210,7 +211,7 @@ StatusOr<TimedPath> SampleTimeLaw(const Metric& metric, const GeometricPathPtr& 
     sample.qdd = std::move(s.qdd);
     out.samples.push_back(std::move(sample));
   }
-  FinishSamples(metric, &out.samples);
+  FinishSamples(metric, sampling, &out.samples);
   return out;
 }
 
