@@ -24,7 +24,7 @@ target_include_directories(geodesic_cli_health_proto SYSTEM PUBLIC ${_health_out
 target_link_libraries(geodesic_cli_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 
 # Output formatting, plotting and parsing without gRPC, so they can be tested on their own.
-add_library(geodesic_cli_format STATIC output_format.cc svg_plot.cc vector_parse.cc
+add_library(geodesic_cli_format STATIC output_format.cc svg_plot.cc svg_animate.cc vector_parse.cc
                                        paper_examples.cc)
 target_include_directories(geodesic_cli_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(geodesic_cli_format PRIVATE geodesic_warnings)

@@ -10,6 +10,7 @@
 #include "output_format.h"
 #include "proto_output.h"
 #include "rpc_error.h"
+#include "svg_animate.h"
 #include "svg_plot.h"
 #include "time_law_flags.h"
 
@@ -28,7 +29,7 @@ struct ShootFlags {
   long max_steps = 1'000'000;
   int batch_size = 0;
   int rows = 11;
-  std::string plot;
+  std::string plot, animate;
   bool print_request = false;
   TimeOptimalFlags time_optimal;
   CLI::App* app = nullptr;
@@ -143,6 +144,11 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
                 << " curves)\n";
     }
   }
+  if (!f.animate.empty() && !trajectory.points.empty() &&
+      !WriteAnimationAndReport(trajectory, "Initial-value geodesic: " + query, f.animate,
+                               f.connection.format == OutputFormat::kTable, std::cout, std::cerr)) {
+    result.exit_code = kExitOutputError;
+  }
   return result;
 }
 
@@ -162,6 +168,10 @@ int RunShoot(const ShootFlags& f) {
   const CLI::App& app = *f.app;
   request.set_t_final(app.count("--t-final") ? f.t_final : ex ? ex->t_final : 1.0);
   f.sampling.Fill(app, request.mutable_sampling());
+  // The figures draw the arm.
+  if (!f.plot.empty() || !f.animate.empty()) {
+    request.mutable_sampling()->set_include_chain_points(true);
+  }
   if (app.count("--rtol")) request.set_rtol(f.rtol);
   if (app.count("--atol")) request.set_atol(f.atol);
   if (app.count("--min-rcond")) request.set_min_rcond(f.min_rcond);
@@ -228,6 +238,7 @@ void AddShootCommand(CLI::App* parent, CommandAction* run) {
                   "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
                   "end-effector path with the joint-interpolation baseline (Fig. 3a vs 3b) and "
                   "the metric speed");
+  app->add_option("--animate", flags->animate, kAnimateFlagHelp);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunShoot(*flags); }; });

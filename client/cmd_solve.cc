@@ -11,6 +11,7 @@
 #include "output_format.h"
 #include "proto_output.h"
 #include "rpc_error.h"
+#include "svg_animate.h"
 #include "svg_plot.h"
 #include "time_law_flags.h"
 #include "vector_parse.h"
@@ -34,7 +35,7 @@ struct SolveFlags {
   TimeOptimalFlags time_optimal;
   int batch_size = 0;
   int rows = 11;
-  std::string plot;
+  std::string plot, animate;
   bool print_request = false;
   std::string progress = "auto";
   std::string method = "auto";
@@ -187,6 +188,11 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
                 << " curves)\n";
     }
   }
+  if (!f.animate.empty() && !trajectory.points.empty() &&
+      !WriteAnimationAndReport(trajectory, "Two-point geodesic: " + query, f.animate,
+                               f.connection.format == OutputFormat::kTable, std::cout, std::cerr)) {
+    result.exit_code = kExitOutputError;
+  }
   return result;
 }
 
@@ -259,6 +265,10 @@ int RunSolve(const SolveFlags& f) {
   if (f.search == "local") options->set_search(v1::TWO_POINT_SEARCH_LOCAL);
   if (f.search == "exhaustive") options->set_search(v1::TWO_POINT_SEARCH_EXHAUSTIVE);
   f.sampling.Fill(app, request.mutable_sampling());
+  // The figures draw the arm.
+  if (!f.plot.empty() || !f.animate.empty()) {
+    request.mutable_sampling()->set_include_chain_points(true);
+  }
   std::optional<v1::TimeOptimal> time_optimal;
   if (!BuildTimeOptimal(f.time_optimal, f.model, app, &time_optimal, &error)) return usage();
   if (time_optimal) {
@@ -366,6 +376,7 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
                   "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
                   "end-effector path with the joint-interpolation baseline overlaid (Fig. 3a vs "
                   "3b) and the metric speed");
+  app->add_option("--animate", flags->animate, kAnimateFlagHelp);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunSolve(*flags); }; });

@@ -17,6 +17,7 @@ void AppendSamples(const geodesic::v1::SampleBatch& batch, Trajectory* trajector
     p.qdd.assign(s.qdd().begin(), s.qdd().end());
     if (s.has_ee()) p.ee = {s.ee().x(), s.ee().y(), s.ee().z()};
     p.speed = std::sqrt(s.speed_sq());
+    for (const geodesic::v1::Point3& c : s.chain_points()) p.chain.push_back({c.x(), c.y(), c.z()});
     if (trajectory->points.empty()) trajectory->dof = static_cast<int>(p.q.size());
     trajectory->points.push_back(std::move(p));
   }

@@ -11,11 +11,11 @@
 namespace geodesic::cli {
 namespace {
 
-constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                                    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-constexpr int kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
+constexpr const char* kArmColor = "#3a3a3a";
 
-std::string Escape(const std::string& s) {
+}  // namespace
+
+std::string XmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
@@ -43,6 +43,35 @@ std::string Px(double v) {
   std::snprintf(buf, sizeof(buf), "%.2f", v);
   return buf;
 }
+
+std::string ArmStyle(double opacity) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3f", opacity);
+  return std::string("fill=\"none\" stroke=\"") + kArmColor +
+         "\" stroke-width=\"4\" stroke-linejoin=\"round\" stroke-linecap=\"round\" "
+         "stroke-opacity=\"" +
+         buf +
+         "\" marker-start=\"url(#arm-joint)\" marker-mid=\"url(#arm-joint)\" "
+         "marker-end=\"url(#arm-joint)\"";
+}
+
+std::vector<size_t> EvenlySpacedIndices(size_t n, size_t count) {
+  std::vector<size_t> out;
+  if (n == 0 || count == 0) return out;
+  if (count == 1) return {n - 1};
+  const size_t m = std::min(n, count);
+  for (size_t k = 0; k < m; ++k) {
+    out.push_back(static_cast<size_t>(std::llround(
+        static_cast<double>(k) * static_cast<double>(n - 1) / static_cast<double>(m - 1))));
+  }
+  return out;
+}
+
+namespace {
+
+constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+constexpr int kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
 
 struct Range {
   double lo = INFINITY, hi = -INFINITY;
@@ -96,8 +125,10 @@ std::string TickLabel(double v, double step) {
   return buf;
 }
 
-void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, double height,
-                 std::ostringstream& svg) {
+}  // namespace
+
+PanelFrame RenderPanel(const PlotPanel& panel, double ox, double oy, double width, double height,
+                       std::ostringstream& svg) {
   constexpr double kLeft = 78, kRight = 18, kTop = 34, kBottom = 52;
   const double pw = width - kLeft - kRight, ph = height - kTop - kBottom;
   const double px0 = ox + kLeft, py0 = oy + kTop;
@@ -107,6 +138,8 @@ void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, dou
     for (double v : s.x) xr.Add(v);
     for (double v : s.y) yr.Add(v);
   }
+  for (double v : panel.extent_x) xr.Add(v);
+  for (double v : panel.extent_y) yr.Add(v);
   if (panel.min_relative_y_span > 0.0 && !yr.empty()) {
     const double need = panel.min_relative_y_span * std::max(std::abs(yr.lo), std::abs(yr.hi));
     if (yr.span() < need) {
@@ -124,13 +157,14 @@ void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, dou
     xr = {xc - 0.5 * pw / scale, xc + 0.5 * pw / scale};
     yr = {yc - 0.5 * ph / scale, yc + 0.5 * ph / scale};
   }
-  auto X = [&](double v) { return px0 + (v - xr.lo) / xr.span() * pw; };
-  auto Y = [&](double v) { return py0 + ph - (v - yr.lo) / yr.span() * ph; };
+  const PanelFrame frame{px0, py0, pw, ph, xr.lo, xr.hi, yr.lo, yr.hi};
+  auto X = [&](double v) { return frame.X(v); };
+  auto Y = [&](double v) { return frame.Y(v); };
 
   svg << "<g class=\"panel\">\n";
   svg << "<text x=\"" << Px(ox + width / 2) << "\" y=\"" << Px(oy + 22)
-      << "\" text-anchor=\"middle\" font-size=\"16\" font-weight=\"bold\">" << Escape(panel.title)
-      << "</text>\n";
+      << "\" text-anchor=\"middle\" font-size=\"16\" font-weight=\"bold\">"
+      << XmlEscape(panel.title) << "</text>\n";
   svg << "<rect x=\"" << Px(px0) << "\" y=\"" << Px(py0) << "\" width=\"" << Px(pw)
       << "\" height=\"" << Px(ph) << "\" fill=\"white\" stroke=\"#333\"/>\n";
 
@@ -150,11 +184,11 @@ void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, dou
         << "\" text-anchor=\"end\" font-size=\"12\">" << TickLabel(t, ystep) << "</text>\n";
   }
   svg << "<text x=\"" << Px(px0 + pw / 2) << "\" y=\"" << Px(oy + height - 12)
-      << "\" text-anchor=\"middle\" font-size=\"14\">" << Escape(panel.x_label) << "</text>\n";
+      << "\" text-anchor=\"middle\" font-size=\"14\">" << XmlEscape(panel.x_label) << "</text>\n";
   const double ylx = ox + 18, yly = py0 + ph / 2;
   svg << "<text x=\"" << Px(ylx) << "\" y=\"" << Px(yly) << "\" text-anchor=\"middle\" "
       << "font-size=\"14\" transform=\"rotate(-90 " << Px(ylx) << ' ' << Px(yly) << ")\">"
-      << Escape(panel.y_label) << "</text>\n";
+      << XmlEscape(panel.y_label) << "</text>\n";
 
   // Curves, clipped to the plot area.
   static int clip_counter = 0;
@@ -163,9 +197,14 @@ void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, dou
       << "\" width=\"" << Px(pw) << "\" height=\"" << Px(ph) << "\"/></clipPath>\n";
   svg << "<g clip-path=\"url(#" << clip_id << ")\">\n";
   for (const PlotSeries& s : panel.series) {
-    svg << "<polyline class=\"curve\" data-series=\"" << Escape(s.id) << "\" fill=\"none\" "
-        << "stroke=\"" << s.color << "\" stroke-width=\"2\""
-        << (s.dashed ? " stroke-dasharray=\"7 5\"" : "") << " points=\"";
+    if (s.kind == "arm") {
+      svg << "<polyline class=\"arm\" data-pose=\"" << s.pose << "\" " << ArmStyle(s.opacity)
+          << " points=\"";
+    } else {
+      svg << "<polyline class=\"curve\" data-series=\"" << XmlEscape(s.id) << "\" fill=\"none\" "
+          << "stroke=\"" << s.color << "\" stroke-width=\"2\""
+          << (s.dashed ? " stroke-dasharray=\"7 5\"" : "") << " points=\"";
+    }
     const size_t m = std::min(s.x.size(), s.y.size());
     for (size_t i = 0; i < m; ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
@@ -189,9 +228,14 @@ void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, dou
   }
 
   // Legend in the corner of the plot area that hides the fewest data points.
+  std::vector<const PlotSeries*> legend;
   size_t longest = 0;
-  for (const PlotSeries& s : panel.series) longest = std::max(longest, s.label.size());
-  const double lw = 44 + 7.0 * static_cast<double>(longest), lh = 8 + 18.0 * panel.series.size();
+  for (const PlotSeries& s : panel.series) {
+    if (s.label.empty()) continue;
+    legend.push_back(&s);
+    longest = std::max(longest, s.label.size());
+  }
+  const double lw = 44 + 7.0 * static_cast<double>(longest), lh = 8 + 18.0 * legend.size();
   const double corners[4][2] = {{px0 + pw - lw - 8, py0 + 8},
                                 {px0 + 8, py0 + 8},
                                 {px0 + pw - lw - 8, py0 + ph - lh - 8},
@@ -219,35 +263,46 @@ void RenderPanel(const PlotPanel& panel, double ox, double oy, double width, dou
   svg << "<g class=\"legend\"><rect x=\"" << Px(lx) << "\" y=\"" << Px(ly) << "\" width=\""
       << Px(lw) << "\" height=\"" << Px(lh)
       << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999\"/>\n";
-  for (size_t i = 0; i < panel.series.size(); ++i) {
-    const PlotSeries& s = panel.series[i];
+  for (size_t i = 0; i < legend.size(); ++i) {
+    const PlotSeries& s = *legend[i];
     const double y = ly + 16 + 18.0 * static_cast<double>(i);
     svg << "<line x1=\"" << Px(lx + 6) << "\" y1=\"" << Px(y - 4) << "\" x2=\"" << Px(lx + 32)
-        << "\" y2=\"" << Px(y - 4) << "\" stroke=\"" << s.color << "\" stroke-width=\"2\""
-        << (s.dashed ? " stroke-dasharray=\"7 5\"" : "") << "/>\n";
+        << "\" y2=\"" << Px(y - 4) << "\" stroke=\"" << s.color << "\" stroke-width=\""
+        << (s.kind == "arm" ? 4 : 2) << "\"" << (s.dashed ? " stroke-dasharray=\"7 5\"" : "")
+        << "/>\n";
     svg << "<text x=\"" << Px(lx + 38) << "\" y=\"" << Px(y) << "\" font-size=\"12\">"
-        << Escape(s.label) << "</text>\n";
+        << XmlEscape(s.label) << "</text>\n";
   }
   svg << "</g>\n</g>\n";
+  return frame;
 }
 
-}  // namespace
+std::string SvgDocumentStart(int width, int height, const std::string& title,
+                             const std::string& figure) {
+  std::ostringstream svg;
+  svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+      << "\" viewBox=\"0 0 " << width << ' ' << height << "\" data-figure=\"" << XmlEscape(figure)
+      << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
+  // The arm's joints: a dot at every vertex of its polyline (follows animated points too).
+  svg << "<defs><marker id=\"arm-joint\" viewBox=\"-5 -5 10 10\" markerWidth=\"9\" "
+      << "markerHeight=\"9\" markerUnits=\"userSpaceOnUse\" refX=\"0\" refY=\"0\">"
+      << "<circle r=\"4\" fill=\"" << kArmColor << "\"/></marker></defs>\n";
+  svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  svg << "<text x=\"" << width / 2 << "\" y=\"27\" text-anchor=\"middle\" font-size=\"18\">"
+      << XmlEscape(title) << "</text>\n";
+  return svg.str();
+}
 
 std::string RenderSvg(const std::string& title, const std::vector<PlotPanel>& panels, int columns,
-                      int panel_width, int panel_height) {
+                      int panel_width, int panel_height, const std::string& figure) {
   columns = std::max(1, columns);
   const int rows = (static_cast<int>(panels.size()) + columns - 1) / columns;
   const int title_height = 40;
   const int width = columns * panel_width;
   const int height = title_height + std::max(1, rows) * panel_height;
   std::ostringstream svg;
-  svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-      << "\" viewBox=\"0 0 " << width << ' ' << height
-      << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
-  svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg << "<text x=\"" << width / 2 << "\" y=\"27\" text-anchor=\"middle\" font-size=\"18\">"
-      << Escape(title) << "</text>\n";
+  svg << SvgDocumentStart(width, height, title, figure);
   for (size_t i = 0; i < panels.size(); ++i) {
     const int col = static_cast<int>(i) % columns, row = static_cast<int>(i) / columns;
     RenderPanel(panels[i], col * panel_width, title_height + row * panel_height, panel_width,
@@ -265,6 +320,21 @@ PlotPanel MakePanel(std::string title, std::string x_label, std::string y_label)
   panel.x_label = std::move(x_label);
   panel.y_label = std::move(y_label);
   return panel;
+}
+
+// The arm at kArmPoses evenly spaced samples, faint (first) to strong (last), the first one
+// labelled for the legend.
+void AddArmPoses(const Trajectory& trajectory, const EndEffectorView& view, PlotPanel* panel) {
+  if (!trajectory.has_chain()) return;
+  const std::vector<size_t> poses = EvenlySpacedIndices(trajectory.points.size(), kArmPoses);
+  for (size_t k = 0; k < poses.size(); ++k) {
+    const double strength =
+        poses.size() > 1 ? static_cast<double>(k) / static_cast<double>(poses.size() - 1) : 1.0;
+    PlotSeries arm =
+        ArmPoseSeries(trajectory.points[poses[k]], view, static_cast<int>(k), 0.2 + 0.8 * strength);
+    if (k == 0) arm.label = "arm at " + std::to_string(poses.size()) + " times (faint: early)";
+    panel->series.push_back(std::move(arm));
+  }
 }
 
 }  // namespace
@@ -300,19 +370,7 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
   std::vector<PlotPanel> panels = {std::move(angles), std::move(rates)};
 
   if (trajectory.has_end_effector()) {
-    // Planar arms: the x-y plane. Spatial arms: a top view (x-y) and a side view (x-z).
-    struct Projection {
-      const char* title;
-      const char* y_label;
-      int axis;         // the coordinate on the vertical axis
-      const char* tag;  // data-series suffix
-    };
-    std::vector<Projection> projections = {{"End-effector path", "y [m]", 1, ""}};
-    if (trajectory.spatial) {
-      projections = {{"End-effector path, top view (x-y)", "y [m]", 1, ""},
-                     {"End-effector path, side view (x-z)", "z [m]", 2, "-side"}};
-    }
-    for (const Projection& view : projections) {
+    for (const EndEffectorView& view : EndEffectorViews(trajectory.spatial)) {
       PlotPanel path = MakePanel(view.title, "x [m]", view.y_label);
       path.equal_aspect = true;
       path.mark_endpoints = true;
@@ -335,6 +393,7 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
         }
         path.series.push_back(std::move(base));
       }
+      AddArmPoses(trajectory, view, &path);
       panels.push_back(std::move(path));
     }
   }
@@ -349,6 +408,31 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
   return panels;
 }
 
+std::vector<EndEffectorView> EndEffectorViews(bool spatial) {
+  if (!spatial) return {{"End-effector path", "y [m]", 1, ""}};
+  return {{"End-effector path, top view (x-y)", "y [m]", 1, ""},
+          {"End-effector path, side view (x-z)", "z [m]", 2, "-side"}};
+}
+
+PlotSeries ArmPoseSeries(const TrajectoryPoint& point, const EndEffectorView& view, int pose,
+                         double opacity) {
+  PlotSeries arm{"", "arm", {}, {}, kArmColor, false};
+  arm.kind = "arm";
+  arm.pose = pose;
+  arm.opacity = opacity;
+  for (const auto& c : point.chain) {
+    arm.x.push_back(c[0]);
+    arm.y.push_back(c[static_cast<size_t>(view.axis)]);
+  }
+  return arm;
+}
+
+int ExpectedArmCount(const Trajectory& trajectory) {
+  if (!trajectory.has_end_effector() || !trajectory.has_chain()) return 0;
+  const int views = trajectory.spatial ? 2 : 1;
+  return views * static_cast<int>(std::min<size_t>(trajectory.points.size(), kArmPoses));
+}
+
 int ExpectedCurveCount(const Trajectory& trajectory) {
   int count = 2 * trajectory.dof + 1;
   const int views = trajectory.spatial ? 2 : 1;
@@ -356,20 +440,25 @@ int ExpectedCurveCount(const Trajectory& trajectory) {
   return count;
 }
 
-bool WriteTrajectorySvg(const Trajectory& trajectory, const std::string& title,
-                        const std::string& path, std::string* error) {
+bool WriteTextFile(const std::string& path, const std::string& text, std::string* error) {
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   if (!file) {
     *error = "cannot write " + path + ": " + std::strerror(errno);
     return false;
   }
-  file << RenderSvg(title, TrajectoryPanels(trajectory));
+  file << text;
   file.close();
   if (!file) {
     *error = "cannot write " + path + ": " + std::strerror(errno);
     return false;
   }
   return true;
+}
+
+bool WriteTrajectorySvg(const Trajectory& trajectory, const std::string& title,
+                        const std::string& path, std::string* error) {
+  return WriteTextFile(
+      path, RenderSvg(title, TrajectoryPanels(trajectory), 2, 600, 420, "trajectory"), error);
 }
 
 }  // namespace geodesic::cli

@@ -17,6 +17,9 @@ struct TrajectoryPoint {
   std::vector<double> qdd;                        ///< rad/s², dof entries
   std::array<double, 3> ee = {kNaN, kNaN, kNaN};  ///< end-effector position (x, y, z), m
   double speed = kNaN;  ///< metric speed √(q̇ᵀ g(q) q̇); constant along a geodesic
+  /// The arm's stick figure at q (base, joint origins, end effector last), m; empty unless the
+  /// request asked for it (Sampling.include_chain_points).
+  std::vector<std::array<double, 3>> chain;
 
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 };
@@ -37,6 +40,13 @@ struct Trajectory {
   std::vector<double> max_velocity, max_acceleration;
 
   bool has_end_effector() const { return !points.empty() && std::isfinite(points.front().ee[0]); }
+  /// Every sample carries the arm's stick figure.
+  bool has_chain() const {
+    for (const TrajectoryPoint& p : points) {
+      if (p.chain.size() < 2) return false;
+    }
+    return !points.empty();
+  }
   /// Name of joint i: its model name, or "q<i>" when unknown.
   std::string JointName(int i) const {
     return static_cast<size_t>(i) < joint_names.size() ? joint_names[static_cast<size_t>(i)]
