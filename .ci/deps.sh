@@ -16,6 +16,9 @@ packages=(
   # KDL: an independent kinematics/dynamics implementation for the SpatialArm tests and bench
   liborocos-kdl-dev libkdl-parser-dev
   python3-grpcio python3-protobuf python3-scipy python3-numpy python3-yaml
+  # the figures rendered in headless Chromium (tests/client/figure_pixels_test.py): the browser,
+  # PNG decoding, and the font the SVGs name
+  chromium python3-pil fonts-dejavu-core
   # fuzzing (.ci/fuzz.sh): clang's libFuzzer and sanitizer runtimes; openssl for the TLS tests
   clang-14 libclang-rt-14-dev openssl
 )

@@ -1,3 +1,9 @@
+# The CLI's figure writers on their own (no server).
+add_executable(client_test_svg_figures test_svg_figures.cc)
+target_link_libraries(client_test_svg_figures PRIVATE geodesic_cli_format geodesic_warnings
+                      GTest::gtest GTest::gtest_main)
+gtest_discover_tests(client_test_svg_figures TEST_PREFIX "client." DISCOVERY_TIMEOUT 60)
+
 # End-to-end tests of the CLI against real geodesic_server processes on loopback.
 if(NOT TARGET geodesic_cli OR NOT TARGET geodesic_server)
   return()
@@ -10,3 +16,11 @@ foreach(suite Formats CaseACsv Json Svg RealArms TimeOptimal ExitCodes PaperExam
                    $<TARGET_FILE:geodesic_server> ${suite})
   set_tests_properties(client.${suite} PROPERTIES TIMEOUT 300 LABELS client)
 endforeach()
+
+# The figures (trajectory plot, animation) made by the real CLI, checked as SVG and rendered in
+# headless Chromium (skipped, with the reason, only when chromium is not installed).
+add_test(NAME client.figures_in_chromium
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/figure_pixels_test.py
+                 $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
+set_tests_properties(client.figures_in_chromium PROPERTIES TIMEOUT 600 LABELS client
+                     SKIP_RETURN_CODE 77)
