@@ -75,5 +75,21 @@ TEST(AttachEndEffector, UsesTheMetricsRobot) {
   EXPECT_NEAR((samples[1].ee - Eigen::Vector3d(1, 1, 0)).norm(), 0, 1e-15);
 }
 
+// Chain points only when the sampling asks: the robot's stick figure, ending at the end effector.
+TEST(AttachChainPoints, OnlyWhenAskedAndEndsAtTheEndEffector) {
+  std::vector<Sample> samples(1);
+  samples[0].q = Eigen::Vector2d(M_PI / 2, -M_PI / 2);
+  const MetricPtr metric = *MakeRobotMetric(PaperPlanar2R(), {MetricKind::kKinetic});
+  AttachEndEffector(*metric, &samples);
+  Sampling sampling = Sampling::Count(2);
+  AttachChainPoints(*metric, sampling, &samples);
+  EXPECT_TRUE(samples[0].chain_points.empty());
+  sampling.chain_points = true;
+  AttachChainPoints(*metric, sampling, &samples);
+  ASSERT_EQ(samples[0].chain_points.size(), 3u);  // base, elbow (0, 1), tip (1, 1)
+  EXPECT_NEAR((samples[0].chain_points[1] - Eigen::Vector3d(0, 1, 0)).norm(), 0, 1e-15);
+  EXPECT_EQ(samples[0].chain_points.back(), samples[0].ee);
+}
+
 }  // namespace
 }  // namespace geodesic
