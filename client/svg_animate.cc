@@ -155,13 +155,11 @@ std::string RenderTrajectoryAnimation(const Trajectory& trajectory, const std::s
   const int width = kPanelWidth * static_cast<int>(views.size());
   const int height = kHeaderHeight + kPanelHeight;
 
-  std::string start = SvgDocumentStart(width, height, title, "animation");
   char attributes[96];
   std::snprintf(attributes, sizeof(attributes), " data-frames=\"%zu\" data-seconds=\"%.3f\"",
                 frames.size(), seconds);
-  start.insert(start.find(" data-figure="), attributes);
   std::ostringstream svg;
-  svg << start;
+  svg << SvgDocumentStart(width, height, title, "animation", attributes);
   for (size_t v = 0; v < views.size(); ++v) {
     const PanelFrame frame =
         RenderPanel(TracePanel(trajectory, views[v]), static_cast<double>(v) * kPanelWidth,

@@ -49,7 +49,7 @@ std::string ArmStyle(double opacity) {
   std::snprintf(buf, sizeof(buf), "%.3f", opacity);
   return std::string("fill=\"none\" stroke=\"") + kArmColor +
          "\" stroke-width=\"4\" stroke-linejoin=\"round\" stroke-linecap=\"round\" "
-         "stroke-opacity=\"" +
+         "opacity=\"" +
          buf +
          "\" marker-start=\"url(#arm-joint)\" marker-mid=\"url(#arm-joint)\" "
          "marker-end=\"url(#arm-joint)\"";
@@ -278,12 +278,12 @@ PanelFrame RenderPanel(const PlotPanel& panel, double ox, double oy, double widt
 }
 
 std::string SvgDocumentStart(int width, int height, const std::string& title,
-                             const std::string& figure) {
+                             const std::string& figure, const std::string& root_attributes) {
   std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
       << "\" viewBox=\"0 0 " << width << ' ' << height << "\" data-figure=\"" << XmlEscape(figure)
-      << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
+      << '"' << root_attributes << " font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
   // The arm's joints: a dot at every vertex of its polyline (follows animated points too).
   svg << "<defs><marker id=\"arm-joint\" viewBox=\"-5 -5 10 10\" markerWidth=\"9\" "
       << "markerHeight=\"9\" markerUnits=\"userSpaceOnUse\" refX=\"0\" refY=\"0\">"

@@ -60,10 +60,10 @@ PanelFrame RenderPanel(const PlotPanel& panel, double ox, double oy, double widt
                        std::ostringstream& svg);
 
 /// The start of an SVG document width × height px: the root element (with data-figure =
-/// `figure`), the shared definitions (the arm's joint marker), a white background and the title.
-/// Close it with "</svg>\n".
+/// `figure` and `root_attributes`, e.g. ` data-frames="5"`), the shared definitions (the arm's
+/// joint marker), a white background and the title. Close it with "</svg>\n".
 std::string SvgDocumentStart(int width, int height, const std::string& title,
-                             const std::string& figure);
+                             const std::string& figure, const std::string& root_attributes = "");
 
 /// A coordinate with two decimals ("12.34"); XML-escaped text.
 std::string Px(double v);
