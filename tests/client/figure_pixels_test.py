@@ -79,6 +79,10 @@ FIGURES = [
                                   "--nodes", "24", "--animate", "{out}"], "animation",
            {"polyline.arm[data-pose=moving]": 2, "text.time[data-frame]": 101, "script": 0},
            [Layer("arm", "polyline.arm"), Layer("trace", "polyline.curve")], animated=True),
+    # Another figure joins with one entry, e.g. the surface (`geodesic metric --surface`):
+    # Figure("surface_2r_kinetic", ["metric", "--robot", "planar2r", "--metric", "kinetic",
+    #                               "--surface", "{out}"], "surface",
+    #        {"polyline.curve": 1}, [Layer("surface", "path"), Layer("geodesic", "polyline.curve")]),
 ]
 
 SELECTOR = re.compile(r"^(?P<tag>[a-zA-Z]*)(?:\.(?P<cls>[\w-]+))?"
@@ -113,6 +117,9 @@ def element_points(e):
     pts = []
     if tag in ("polyline", "polygon"):
         v = numbers(e.get("points", ""))
+        pts += list(zip(v[0::2], v[1::2]))
+    if tag == "path" and re.fullmatch(r"[MLCQZ\d\s.,eE+-]*", e.get("d", "")):
+        v = numbers(e.get("d", ""))  # absolute commands with coordinate pairs only
         pts += list(zip(v[0::2], v[1::2]))
     for child in e:
         if child.tag == NS + "animate" and child.get("attributeName") == "points":
