@@ -18,6 +18,9 @@ packages=(
   python3-grpcio python3-protobuf python3-scipy python3-numpy python3-yaml
   # the Python client package (client/python): an offline pip install into a venv
   python3-venv python3-pip python3-setuptools python3-wheel
+  # the figures rendered in headless Chromium (tests/client/figure_pixels_test.py): the browser,
+  # PNG decoding, and the font the SVGs name
+  chromium python3-pil fonts-dejavu-core
   # fuzzing (.ci/fuzz.sh): clang's libFuzzer and sanitizer runtimes; openssl for the TLS tests
   clang-14 libclang-rt-14-dev openssl
 )

@@ -1,3 +1,9 @@
+# The CLI's figure writers on their own (no server).
+add_executable(client_test_svg_figures test_svg_figures.cc)
+target_link_libraries(client_test_svg_figures PRIVATE geodesic_cli_format geodesic_warnings
+                      GTest::gtest GTest::gtest_main)
+gtest_discover_tests(client_test_svg_figures TEST_PREFIX "client." DISCOVERY_TIMEOUT 60)
+
 # End-to-end tests of the CLI against real geodesic_server processes on loopback.
 
 # The Python package's checked-in stubs equal what protoc makes of proto/ now.
@@ -27,3 +33,11 @@ add_test(NAME client.python_package
          COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_package.py
                  $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
 set_tests_properties(client.python_package PROPERTIES TIMEOUT 300 LABELS "client;python")
+
+# The figures (trajectory plot, animation) made by the real CLI, checked as SVG and rendered in
+# headless Chromium (skipped, with the reason, only when chromium is not installed).
+add_test(NAME client.figures_in_chromium
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/figure_pixels_test.py
+                 $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
+set_tests_properties(client.figures_in_chromium PROPERTIES TIMEOUT 600 LABELS client
+                     SKIP_RETURN_CODE 77)
