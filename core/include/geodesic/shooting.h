@@ -30,6 +30,9 @@ struct ShootingProblem {
   Sampling sampling = Sampling::Count(101);
   /// Samples of the joint-interpolation baseline to return (ShootingResult::baseline); 0: none.
   int baseline_samples = 0;
+  /// Samples of the pseudo-inverse baseline to return (ShootingResult::pinv_baseline), from q0
+  /// towards the last sample; 0: none. Needs CheckPinvBaseline(metric) (baseline.h).
+  int pinv_baseline_samples = 0;
   /// Unset: samples in the geodesic's own time over [0, t_final]. Set: the path the geodesic
   /// traces over [0, t_final] retimed by this law, sampled over the new span (time_law.h).
   std::optional<TimeScaling> time_scaling = std::nullopt;
@@ -76,6 +79,9 @@ struct ShootingResult {
   /// Empty path when not asked for or when it cannot be evaluated (a singular point on the
   /// chord).
   BaselineResult baseline;
+  /// With pinv_baseline_samples > 0 (and at least two samples): the Lagrange-multiplier
+  /// comparison (paper Fig. 9b) from q0 towards the last sample.
+  std::optional<PinvBaselineResult> pinv_baseline;
   /// With problem.time_scaling: what the time law did (law empty otherwise, or when the shot did
   /// not complete: then the samples keep the geodesic's own time and message says so).
   TimeLawReport time_law;

@@ -51,6 +51,9 @@ struct TwoPointProblem {
   /// Compute the joint-interpolation baseline (TwoPointResult::baseline); off for callers that
   /// want lengths only (batches).
   bool baseline = true;
+  /// Also compute the pseudo-inverse baseline q0 -> q1_target (TwoPointResult::pinv_baseline,
+  /// 101 samples). Needs CheckPinvBaseline(metric) (baseline.h).
+  bool pinv_baseline = false;
 };
 
 /// Which back end minimizes the discrete energy.
@@ -153,6 +156,9 @@ struct TwoPointResult {
   /// When not polished: estimate of the discretization error of the nodes (N vs N/2).
   double discretization_error = std::numeric_limits<double>::quiet_NaN();
   BaselineResult baseline;  ///< joint interpolation q0 -> q1_target under the same metric
+  /// With problem.pinv_baseline: the Lagrange-multiplier comparison (paper Fig. 9b) from q0
+  /// towards q1_target, end_distance measured from q1_target.
+  std::optional<PinvBaselineResult> pinv_baseline;
   /// The answer sampled in time (none without a sampling), with end-effector positions when the
   /// metric has a robot, and what the time law did (its duration: the span the samples cover).
   std::vector<Sample> samples;

@@ -112,6 +112,16 @@ StatusOr<ShootingSolver> ShootingSolver::Create(const Metric& metric, ShootingPr
         "baseline_samples", "must be 0 or in [2, " + std::to_string(problem.sampling.max_samples) +
                                 "], got " + std::to_string(problem.baseline_samples));
   }
+  if (problem.pinv_baseline_samples != 0) {
+    if (problem.pinv_baseline_samples < 2 ||
+        problem.pinv_baseline_samples > problem.sampling.max_samples) {
+      return InvalidArgumentError("pinv_baseline_samples",
+                                  "must be 0 or in [2, " +
+                                      std::to_string(problem.sampling.max_samples) + "], got " +
+                                      std::to_string(problem.pinv_baseline_samples));
+    }
+    GEODESIC_RETURN_IF_ERROR(CheckPinvBaseline(metric));
+  }
   GEODESIC_RETURN_IF_ERROR(ValidateConfiguration(metric, problem.q0, "q0"));
   GEODESIC_RETURN_IF_ERROR(ValidateFiniteVector(problem.qd0, metric.dim(), "qd0"));
   GeometryWorkspace ws;
@@ -240,6 +250,12 @@ ShootingResult ShootingSolver::Run(const StopSignal* stop) const {
     StatusOr<BaselineResult> baseline =
         JointInterpolationBaseline(metric, p.q0, result.samples.back().q, p.baseline_samples);
     if (baseline.ok()) result.baseline = std::move(baseline).value();
+  }
+  if (p.pinv_baseline_samples > 0 && result.samples.size() >= 2) {
+    PinvBaselineOptions options;
+    options.samples = p.pinv_baseline_samples;
+    options.stop = stop;
+    result.pinv_baseline = PinvBaselineOrFailure(metric, p.q0, result.samples.back().q, options);
   }
   result.metric_evaluations = ode.metric_evaluations() + ws.metric_evaluations;
   result.seconds = internal::SecondsSince(start);

@@ -97,6 +97,7 @@ StatusOr<TwoPointSolver> TwoPointSolver::Create(const Metric& metric, TwoPointPr
   }
   GEODESIC_RETURN_IF_ERROR(ValidateVias(p, n));
   GEODESIC_RETURN_IF_ERROR(ValidateInitialGuess(p, n));
+  if (p.pinv_baseline) GEODESIC_RETURN_IF_ERROR(CheckPinvBaseline(metric));
   GEODESIC_RETURN_IF_ERROR(p.time_scaling.Validate());
   if (p.time_scaling.time_optimal) {
     StatusOr<KinematicLimits> limits = ResolveLimits(metric, *p.time_scaling.time_optimal);

@@ -510,6 +510,12 @@ StatusOr<TwoPointResult> TwoPointSolver::Solve(const SolveControl& control) cons
         JointInterpolationBaseline(metric, p.q0, result.q1_target, kBaselineSamples);
     if (baseline.ok()) result.baseline = std::move(baseline).value();
   }
+  if (p.pinv_baseline) {
+    PinvBaselineOptions options;
+    options.samples = kBaselineSamples;
+    options.stop = control.stop;
+    result.pinv_baseline = PinvBaselineOrFailure(metric, p.q0, result.q1_target, options);
+  }
   result.timings.solve_s = Seconds(t_start, Clock::now());
   GEODESIC_RETURN_IF_ERROR(SampleAnswer(metric, p, control.stop, &result));
   return result;
