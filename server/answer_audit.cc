@@ -33,6 +33,12 @@ bool Allowed(const Message& parent, const FieldDescriptor& field, double value) 
   if (type == "geodesic.v1.BatchItem") {
     return field.name() == "endpoint_residual" && std::isnan(value);
   }
+  if (type == "geodesic.v1.PinvBaseline") {
+    // No end distance unless the pseudo-inverse baseline reached s = 1.
+    const FieldDescriptor* outcome = parent.GetDescriptor()->FindFieldByName("outcome");
+    const int out = parent.GetReflection()->GetEnumValue(parent, outcome);
+    return field.name() == "end_distance" && std::isnan(value) && out != 1 /*COMPLETED*/;
+  }
   if (type != "geodesic.v1.TwoPointSummary" || !std::isnan(value)) return false;
   if (field.name() == "discretization_error") return true;
   if (field.name() == "endpoint_residual") {

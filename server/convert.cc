@@ -288,6 +288,27 @@ v1::TwoPointSearch SearchToProto(TwoPointSearch search) {
   return v1::TWO_POINT_SEARCH_UNSPECIFIED;
 }
 
+// Which baselines a request asks for; `joint` is what it asked for before baseline_kind.
+struct BaselineChoice {
+  bool joint = false;
+  bool pinv = false;
+};
+StatusOr<BaselineChoice> BaselineKindFromProto(v1::BaselineKind kind, bool joint) {
+  switch (kind) {
+    case v1::BASELINE_KIND_UNSPECIFIED:
+      return BaselineChoice{joint, false};
+    case v1::BASELINE_KIND_JOINT:
+      return BaselineChoice{true, false};
+    case v1::BASELINE_KIND_PINV:
+      return BaselineChoice{joint, true};
+    case v1::BASELINE_KIND_ALL:
+      return BaselineChoice{true, true};
+    default:
+      return InvalidArgumentError("baseline_kind",
+                                  fmt::format("unknown baseline kind {}", static_cast<int>(kind)));
+  }
+}
+
 StatusOr<TwoPointMethod> MethodFromProto(v1::SolverMethod method) {
   switch (method) {
     case v1::SOLVER_METHOD_UNSPECIFIED:
@@ -386,7 +407,11 @@ StatusOr<ShootInput> ShootFromProto(const v1::ShootRequest& request, const Servi
   StatusOr<Sampling> sampling = SamplingFromProto(request.sampling(), limits);
   if (!sampling.ok()) return sampling.status();
   in.problem.sampling = *sampling;
-  in.problem.baseline_samples = request.include_baseline() ? 101 : 0;
+  StatusOr<BaselineChoice> baselines =
+      BaselineKindFromProto(request.baseline_kind(), request.include_baseline());
+  if (!baselines.ok()) return baselines.status();
+  in.problem.baseline_samples = baselines->joint ? 101 : 0;
+  in.problem.pinv_baseline_samples = baselines->pinv ? 101 : 0;
   if (request.has_time_scaling()) {
     in.problem.time_scaling = TimeScalingFromProto(request.time_scaling());
   }
@@ -430,6 +455,10 @@ StatusOr<TwoPointInput> TwoPointFromProto(const v1::SolveTwoPointRequest& reques
   StatusOr<Sampling> sampling = SamplingFromProto(request.sampling(), limits);
   if (!sampling.ok()) return sampling.status();
   p.sampling = *sampling;
+  // The joint baseline is always on here (p.baseline's default).
+  StatusOr<BaselineChoice> baselines = BaselineKindFromProto(request.baseline_kind(), true);
+  if (!baselines.ok()) return baselines.status();
+  p.pinv_baseline = baselines->pinv;
 
   StatusOr<TwoPointSettings> settings = SettingsFromProto(request.options());
   if (!settings.ok()) return settings.status();
@@ -735,6 +764,36 @@ void BaselineToProto(const BaselineResult& in, v1::Baseline* out) {
   for (const Eigen::Vector3d& p : in.ee_path) PointToProto(p, out->add_ee_path());
 }
 
+v1::PinvBaselineOutcome PinvOutcomeToProto(PinvBaselineOutcome outcome) {
+  switch (outcome) {
+    case PinvBaselineOutcome::kCompleted:
+      return v1::PINV_BASELINE_OUTCOME_COMPLETED;
+    case PinvBaselineOutcome::kSingular:
+      return v1::PINV_BASELINE_OUTCOME_SINGULAR;
+    case PinvBaselineOutcome::kStepLimit:
+      return v1::PINV_BASELINE_OUTCOME_STEP_LIMIT;
+    case PinvBaselineOutcome::kStopped:
+      return v1::PINV_BASELINE_OUTCOME_STOPPED;
+    case PinvBaselineOutcome::kNumericalFailure:
+      return v1::PINV_BASELINE_OUTCOME_NUMERICAL_FAILURE;
+  }
+  return v1::PINV_BASELINE_OUTCOME_UNSPECIFIED;
+}
+
+void PinvBaselineToProto(const PinvBaselineResult& in, v1::PinvBaseline* out) {
+  out->set_outcome(PinvOutcomeToProto(in.outcome));
+  out->set_message(in.message);
+  out->set_s_reached(in.s_reached);
+  out->set_length(in.length);
+  out->set_energy(in.energy);
+  out->set_end_distance(in.end_distance);
+  out->set_max_line_error(in.max_line_error);
+  for (const VectorXd& q : in.path)
+    out->add_path()->mutable_q()->Add(q.data(), q.data() + q.size());
+  for (const Eigen::Vector3d& p : in.ee_path) PointToProto(p, out->add_ee_path());
+  out->set_steps(in.steps);
+}
+
 }  // namespace
 
 void ShootSummaryToProto(const ShootingResult& result, v1::ShootSummary* out) {
@@ -748,6 +807,8 @@ void ShootSummaryToProto(const ShootingResult& result, v1::ShootSummary* out) {
   out->set_solve_seconds(result.seconds);
   if (!result.baseline.path.empty()) BaselineToProto(result.baseline, out->mutable_baseline());
   if (!result.time_law.law.empty()) TimeLawToProto(result.time_law, out->mutable_time_law());
+  if (result.pinv_baseline)
+    PinvBaselineToProto(*result.pinv_baseline, out->mutable_pinv_baseline());
 }
 
 void TwoPointSummaryToProto(const TwoPointResult& result, v1::TwoPointSummary* out) {
@@ -770,6 +831,8 @@ void TwoPointSummaryToProto(const TwoPointResult& result, v1::TwoPointSummary* o
   out->set_discretization_error(result.discretization_error);
   out->set_nodes(result.nodes.empty() ? 0 : static_cast<int>(result.nodes.size()) - 1);
   BaselineToProto(result.baseline, out->mutable_baseline());
+  if (result.pinv_baseline)
+    PinvBaselineToProto(*result.pinv_baseline, out->mutable_pinv_baseline());
   out->set_sample_count(static_cast<int>(result.samples.size()));
   out->set_duration(result.time_law.duration);
   if (!result.time_law.law.empty()) TimeLawToProto(result.time_law, out->mutable_time_law());

@@ -47,8 +47,9 @@ std::int64_t EstimateBatchMessageBytes(std::int64_t items, std::int64_t samples_
 
 std::int64_t EstimateAnswerBytes(std::int64_t samples, int dof) {
   const std::int64_t per_sample = SampleBytes(dof);
-  // The summary: fixed fields, message, v0/q1_target/wrap and a 101-sample baseline.
-  const std::int64_t summary = 16 * 1024 + 101 * (8 * std::int64_t{dof} + 48);
+  // The summary: fixed fields, messages, v0/q1_target/wrap and two 101-sample baselines (joint
+  // interpolation and pseudo-inverse).
+  const std::int64_t summary = 16 * 1024 + 2 * 101 * (8 * std::int64_t{dof} + 48);
   return samples * per_sample + summary;
 }
 
