@@ -31,6 +31,7 @@ target_link_libraries(geodesic_cli_format PRIVATE geodesic_warnings)
 
 add_executable(geodesic_cli
   main.cc
+  baseline_flags.cc
   channel.cc
   cli_options.cc
   cmd_batch.cc

@@ -3,8 +3,10 @@
 
 #include <chrono>
 #include <iostream>
+#include <limits>
 #include <memory>
 
+#include "baseline_flags.h"
 #include "commands.h"
 #include "geodesic/v1/geodesic.grpc.pb.h"
 #include "output_format.h"
@@ -31,6 +33,7 @@ struct ShootFlags {
   std::string plot;
   bool print_request = false;
   TimeOptimalFlags time_optimal;
+  BaselineFlag baseline;
   CLI::App* app = nullptr;
 };
 
@@ -42,6 +45,7 @@ SummaryLines Summary(const v1::ShootSummary& s, const Trajectory& trajectory,
   if (!s.message().empty()) lines.push_back({"message", s.message()});
   lines.push_back({"time reached", FormatNumber(s.t_reached(), 10) + " s"});
   const bool retimed = !s.time_law().law().empty();
+  double length = std::numeric_limits<double>::quiet_NaN();  // unknown once retimed
   if (retimed) {
     // The samples follow the time law, not the geodesic's own time: no constant speed to show.
     for (auto& line : TimeLawLines(s.time_law(), trajectory)) lines.push_back(std::move(line));
@@ -54,9 +58,21 @@ SummaryLines Summary(const v1::ShootSummary& s, const Trajectory& trajectory,
       drift = std::max(drift, std::abs(p.speed - v0));
     lines.push_back({"metric speed", FormatNumber(v0, 12) + " (max relative drift " +
                                          FormatNumber(v0 > 0 ? drift / v0 : drift, 3) + ")"});
-    lines.push_back({"length", FormatNumber(v0 * s.t_reached(), 12) + " (metric speed × time)"});
+    length = v0 * s.t_reached();
+    lines.push_back({"length", FormatNumber(length, 12) + " (metric speed × time)"});
     lines.push_back({"energy", FormatNumber(0.5 * v0 * v0 * s.t_reached(), 12) +
                                    " (½ ∫ q̇ᵀ g q̇ dt over [0, t])"});
+  }
+  if (s.has_baseline()) {
+    lines.push_back({"baseline length", FormatNumber(s.baseline().length(), 12) +
+                                            " (joint interpolation q0 -> q(t))"});
+    lines.push_back(
+        {"baseline energy", FormatNumber(s.baseline().energy(), 12) +
+                                " (½ ∫ q'ᵀ g q' ds, s in [0, 1]; geodesic: length²/2)"});
+  }
+  if (s.has_baseline() || s.has_pinv_baseline()) {
+    AppendBaselineComparison(s.has_baseline() ? &s.baseline() : nullptr,
+                             s.has_pinv_baseline() ? &s.pinv_baseline() : nullptr, length, &lines);
   }
   lines.push_back({"samples", std::to_string(s.sample_count())});
   lines.push_back({"integrator steps", std::to_string(s.steps()) + " accepted, " +
@@ -128,10 +144,9 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
   if (!f.plot.empty() && !trajectory.points.empty()) {
     std::string error;
     // Paper Fig. 3b: the joint interpolation between the same end points, for comparison.
-    for (const v1::Point3& p : summary.baseline().ee_path()) {
-      trajectory.baseline_ee.push_back({p.x(), p.y(), p.z()});
-    }
-    if (trajectory.baseline_ee.empty()) {
+    // Fig. 9b: the pseudo-inverse baseline, with --baseline pinv or all.
+    SetBaselinePaths(f.baseline, summary.baseline(), summary.pinv_baseline(), &trajectory);
+    if (f.baseline.joint() && trajectory.baseline_ee.empty()) {
       std::cerr << "warning: plot without baseline (the metric is singular on the chord)\n";
     }
     const std::string title = "Initial-value geodesic: " + query;
@@ -168,6 +183,7 @@ int RunShoot(const ShootFlags& f) {
   if (app.count("--max-steps")) request.set_max_steps(f.max_steps);
   request.set_batch_size(f.batch_size);
   request.set_include_baseline(!f.plot.empty());
+  request.set_baseline_kind(f.baseline.ToProto());
   std::optional<v1::TimeOptimal> time_optimal;
   if (!BuildTimeOptimal(f.time_optimal, f.model, app, &time_optimal, &error)) {
     std::cerr << "error: " << error << "\nRun with --help for usage.\n";
@@ -228,6 +244,7 @@ void AddShootCommand(CLI::App* parent, CommandAction* run) {
                   "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
                   "end-effector path with the joint-interpolation baseline (Fig. 3a vs 3b) and "
                   "the metric speed");
+  AddBaselineFlag(app, &flags->baseline);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunShoot(*flags); }; });

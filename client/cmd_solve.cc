@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "baseline_flags.h"
 #include "commands.h"
 #include "geodesic/v1/geodesic.grpc.pb.h"
 #include "output_format.h"
@@ -39,6 +40,7 @@ struct SolveFlags {
   std::string progress = "auto";
   std::string method = "auto";
   std::string search = "multi_start";
+  BaselineFlag baseline;
   CLI::App* app = nullptr;
 };
 
@@ -56,16 +58,24 @@ std::string Saved(double geodesic, double baseline) {
 }
 
 SummaryLines Summary(const v1::TwoPointSummary& s, const Trajectory& trajectory,
-                     const std::string& query, const std::string& peer, double client_s) {
+                     const BaselineFlag& baseline, const std::string& query,
+                     const std::string& peer, double client_s) {
   SummaryLines lines = {{"query", query}, {"outcome", OutcomeName(s.outcome())}};
   if (!s.message().empty()) lines.push_back({"message", s.message()});
   lines.push_back({"length", FormatNumber(s.length(), 12)});
   lines.push_back({"energy", FormatNumber(s.energy(), 12) + " (½ ∫ q'ᵀ g q' ds, s in [0, 1])"});
-  lines.push_back({"baseline length", FormatNumber(s.baseline().length(), 12) +
-                                          " (joint interpolation; " +
-                                          Saved(s.length(), s.baseline().length()) + ")"});
-  lines.push_back({"baseline energy", FormatNumber(s.baseline().energy(), 12) + " (" +
-                                          Saved(s.energy(), s.baseline().energy()) + ")"});
+  if (baseline.joint()) {
+    lines.push_back({"baseline length", FormatNumber(s.baseline().length(), 12) +
+                                            " (joint interpolation; " +
+                                            Saved(s.length(), s.baseline().length()) + ")"});
+    lines.push_back({"baseline energy", FormatNumber(s.baseline().energy(), 12) + " (" +
+                                            Saved(s.energy(), s.baseline().energy()) + ")"});
+  }
+  if (baseline.given()) {
+    AppendBaselineComparison(baseline.joint() ? &s.baseline() : nullptr,
+                             s.has_pinv_baseline() ? &s.pinv_baseline() : nullptr, s.length(),
+                             &lines);
+  }
   lines.push_back(
       {"iterations", std::to_string(s.iterations()) + " " + s.solver() + " (" + s.solver_status() +
                          ")" +
@@ -153,9 +163,7 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
   if (quiet) return result;
 
   const std::string query = DescribeQuery(request.robot(), request.metric());
-  for (const v1::Point3& p : summary.baseline().ee_path()) {
-    trajectory.baseline_ee.push_back({p.x(), p.y(), p.z()});
-  }
+  SetBaselinePaths(f.baseline, summary.baseline(), summary.pinv_baseline(), &trajectory);
   SetTimeLawLimits(summary.time_law(), &trajectory);
   if (f.connection.format == OutputFormat::kCsv) {
     WriteTrajectoryCsv(trajectory, std::cout);
@@ -163,7 +171,7 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
     WriteJointTrajectoryJson(trajectory, std::cout);
   } else if (f.connection.format == OutputFormat::kTable) {
     std::cout << "Two-point geodesic (solve)\n";
-    WriteSummary(Summary(summary, trajectory, query, result.peer, client_s), std::cout);
+    WriteSummary(Summary(summary, trajectory, f.baseline, query, result.peer, client_s), std::cout);
     std::cout << '\n';
     WriteActiveConstraints(summary.time_law(), trajectory, std::cout);
     WriteTrajectoryTable(trajectory, f.rows, std::cout);
@@ -274,6 +282,7 @@ int RunSolve(const SolveFlags& f) {
       f.progress == "on" ||
       (f.progress == "auto" && f.connection.repeat == 1 && isatty(STDERR_FILENO)));
   request.set_batch_size(f.batch_size);
+  request.set_baseline_kind(f.baseline.ToProto());
 
   if (f.print_request) {
     std::cout << ToJsonLine(request) << '\n';
@@ -366,6 +375,7 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
                   "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
                   "end-effector path with the joint-interpolation baseline overlaid (Fig. 3a vs "
                   "3b) and the metric speed");
+  AddBaselineFlag(app, &flags->baseline);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunSolve(*flags); }; });

@@ -259,6 +259,18 @@ std::string RenderSvg(const std::string& title, const std::vector<PlotPanel>& pa
 
 namespace {
 
+// A baseline's end-effector path in one projection (dashed); none when it is empty.
+void AddPathOverlay(const std::vector<std::array<double, 3>>& points, const char* label,
+                    const std::string& id, const char* color, int axis, PlotPanel* panel) {
+  if (points.empty()) return;
+  PlotSeries series{label, id, {}, {}, color, true};
+  for (const auto& e : points) {
+    series.x.push_back(e[0]);
+    series.y.push_back(e[static_cast<size_t>(axis)]);
+  }
+  panel->series.push_back(std::move(series));
+}
+
 PlotPanel MakePanel(std::string title, std::string x_label, std::string y_label) {
   PlotPanel panel;
   panel.title = std::move(title);
@@ -322,19 +334,10 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
         geo.y.push_back(p.ee[static_cast<size_t>(view.axis)]);
       }
       path.series.push_back(std::move(geo));
-      if (!trajectory.baseline_ee.empty()) {
-        PlotSeries base{"joint interpolation (baseline)",
-                        std::string("baseline-ee") + view.tag,
-                        {},
-                        {},
-                        kPalette[3],
-                        true};
-        for (const auto& e : trajectory.baseline_ee) {
-          base.x.push_back(e[0]);
-          base.y.push_back(e[static_cast<size_t>(view.axis)]);
-        }
-        path.series.push_back(std::move(base));
-      }
+      AddPathOverlay(trajectory.baseline_ee, "joint interpolation (baseline)",
+                     std::string("baseline-ee") + view.tag, kPalette[3], view.axis, &path);
+      AddPathOverlay(trajectory.pinv_ee, "pseudo-inverse (Lagrange, Fig. 9b)",
+                     std::string("pinv-ee") + view.tag, kPalette[2], view.axis, &path);
       panels.push_back(std::move(path));
     }
   }
@@ -352,7 +355,10 @@ std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory) {
 int ExpectedCurveCount(const Trajectory& trajectory) {
   int count = 2 * trajectory.dof + 1;
   const int views = trajectory.spatial ? 2 : 1;
-  if (trajectory.has_end_effector()) count += views * (trajectory.baseline_ee.empty() ? 1 : 2);
+  if (trajectory.has_end_effector()) {
+    count += views *
+             (1 + (trajectory.baseline_ee.empty() ? 0 : 1) + (trajectory.pinv_ee.empty() ? 0 : 1));
+  }
   return count;
 }
 

@@ -42,7 +42,8 @@ std::string RenderSvg(const std::string& title, const std::vector<PlotPanel>& pa
 
 /// The figure for a trajectory: joint angles, joint rates, metric speed against time and, when
 /// the end effector is known, its path in the x-y plane with the baseline (if any) overlaid.
-/// Curves: 2·dof + 1 (speed) + 1 (end-effector path, if known) + 1 (baseline, if given).
+/// Curves: 2·dof + 1 (speed) + 1 (end-effector path, if known) + 1 (baseline, if given) + 1
+/// (pseudo-inverse baseline, if given), the last three per projection.
 std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory);
 
 /// Number of class="curve" polylines TrajectoryPanels() produces for this trajectory.

@@ -32,6 +32,9 @@ struct Trajectory {
   std::vector<TrajectoryPoint> points;
   /// End-effector path of the joint-interpolation baseline q0 -> q1 (paper Fig. 3b); may be empty.
   std::vector<std::array<double, 3>> baseline_ee;
+  /// End-effector path of the pseudo-inverse baseline (paper Fig. 9b), up to where it stopped;
+  /// may be empty.
+  std::vector<std::array<double, 3>> pinv_ee;
   /// Time-optimal answers: the joint limits applied (rad/s, rad/s²; dof entries, else empty),
   /// drawn as bands in the plots.
   std::vector<double> max_velocity, max_acceleration;
