@@ -237,6 +237,79 @@ class Svg(WithServer):
         self.assertIn("cannot write /nonexistent-dir/x.svg", r.stderr)
 
 
+class PinvBaselines(WithServer):
+    """--baseline joint|pinv|all: the Lagrange-multiplier (pseudo-inverse) baseline of Fig. 9b."""
+
+    BENT_C = ["--example", "c", "--q0", "0,0.6,0.6"]  # case (c) without the outstretched start
+
+    def number(self, label, out):
+        m = re.search(r"\n%s:\s+([-0-9.e+]+)" % re.escape(label), out)
+        self.assertIsNotNone(m, "%s missing in\n%s" % (label, out))
+        return float(m.group(1))
+
+    def test_case_c_prints_both_and_says_which_is_shorter(self):
+        # Case (c) starts outstretched (q0 = 0): no finite joint rate moves the end effector
+        # inwards along the line, so the pinv baseline reports the singularity instead of numbers.
+        for cmd in (["solve", "--example", "c"], ["shoot", "--example", "c", "--t-final", "0.25"]):
+            with self.subTest(command=cmd[0]):
+                out = self.cli(*(cmd + ["--baseline", "all"])).stdout
+                self.number("baseline length", out)
+                self.assertRegex(out, r"pinv baseline:\s+not available: SINGULAR: J M.* singular")
+                self.assertRegex(out, r"shortest under the metric:\s+geodesic \(geodesic "
+                                      r"[0-9.]+ < joint interpolation [0-9.]+\)")
+
+    def test_bent_case_c_compares_three_lengths_and_draws_the_pinv_path(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "c.svg")
+            out = self.cli("solve", *self.BENT_C, "--baseline", "all", "--plot", path).stdout
+            lengths = {"geodesic": self.number("length", out),
+                       "joint interpolation": self.number("baseline length", out),
+                       "pinv": self.number("pinv baseline length", out)}
+            self.assertGreater(self.number("pinv baseline energy", out), 0)
+            self.assertGreater(self.number("pinv end from q1", out), 1e-3)  # redundant: elsewhere
+            shortest = re.search(r"shortest under the metric:\s+([a-z ]+) \(", out).group(1)
+            self.assertEqual(shortest, min(lengths, key=lengths.get))
+            _, cs = curves(path)
+            ids = [c.get("data-series") for c in cs]
+            self.assertIn("baseline-ee", ids)
+            self.assertIn("pinv-ee", ids)
+            self.assertIn("(%d curves)" % len(cs), out)
+            pinv = next(c for c in cs if c.get("data-series") == "pinv-ee")
+            self.assertEqual(len(pinv.get("points").split()), 101)
+
+    def test_pinv_path_is_on_the_line_between_the_geodesics_ends(self):
+        out = self.cli("solve", *self.BENT_C, "--baseline", "pinv", "--format", "json").stdout
+        messages = [json.loads(line) for line in out.splitlines()]
+        samples = [s for m in messages if "samples" in m for s in m["samples"]["samples"]]
+        summary = messages[-1]["summary"]
+        pinv = summary["pinvBaseline"]
+        self.assertEqual(pinv["outcome"], "PINV_BASELINE_OUTCOME_COMPLETED")
+        p0 = [samples[0]["ee"].get(k, 0.0) for k in ("x", "y")]
+        p1 = [samples[-1]["ee"].get(k, 0.0) for k in ("x", "y")]
+        for i, e in enumerate(pinv["eePath"]):
+            s = i / 100.0
+            expected = [a + s * (b - a) for a, b in zip(p0, p1)]
+            self.assertLess(math.dist([e.get("x", 0.0), e.get("y", 0.0)], expected), 1e-9)
+        q_end = pinv["path"][-1]["q"]
+        q1 = summary["q1Target"]
+        self.assertAlmostEqual(math.dist(q_end, q1), pinv["endDistance"], places=12)
+
+    def test_pinv_only_hides_the_joint_baseline(self):
+        out = self.cli("solve", *self.BENT_C, "--baseline", "pinv").stdout
+        self.assertNotIn("\nbaseline length:", out)
+        self.assertRegex(out, r"shortest under the metric:\s+geodesic \(geodesic [0-9.]+ < "
+                              r"pinv [0-9.]+\)")
+
+    def test_bad_baseline_flag_and_too_few_joints(self):
+        r = self.cli("solve", "--example", "c", "--baseline", "lagrange", expect=2)
+        self.assertIn("--baseline", r.stderr)
+        r = self.cli("solve", "--lengths", "1", "--masses", "1", "--metric", "kinetic", "--q0", "0",
+                     "--q1", "1", "--baseline", "pinv", expect=3)
+        self.assertIn("INVALID_ARGUMENT", r.stderr)
+        self.assertIn("baseline_kind", r.stderr)
+        self.assertIn("1 joints for 2 coordinates", r.stderr)
+
+
 PANDA_URDF = os.path.join(HERE, "..", "..", "core", "robots", "panda.urdf")
 
 
