@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "answer_audit.h"
 #include "convert.h"
 #include "geodesic/baseline.h"
 #include "geodesic/planar_arm.h"
@@ -96,6 +97,14 @@ TEST(PinvBaselineRpc, SingularStartIsAnOutcomeNotAnError) {
   EXPECT_NE(pinv.message().find("singular"), std::string::npos) << pinv.message();
   EXPECT_TRUE(std::isnan(pinv.end_distance()));
   EXPECT_EQ(pinv.s_reached(), 0.0);
+  // That NaN is documented; any other would be flagged.
+  EXPECT_EQ(FindUndocumentedNonFinite(summary), std::nullopt);
+  v1::ShootSummary tampered = summary;
+  tampered.mutable_pinv_baseline()->set_length(std::nan(""));
+  EXPECT_NE(FindUndocumentedNonFinite(tampered), std::nullopt);
+  tampered = summary;
+  tampered.mutable_pinv_baseline()->set_outcome(v1::PINV_BASELINE_OUTCOME_COMPLETED);
+  EXPECT_NE(FindUndocumentedNonFinite(tampered), std::nullopt);
 }
 
 TEST(PinvBaselineRpc, RefusesRobotsWithTooFewJointsAndUnknownKinds) {

@@ -197,7 +197,7 @@ StatusOr<PinvBaselineResult> PinvBaseline(const Metric& metric, const VectorRef&
 
   PinvBaselineResult out;
   const auto add_sample = [&](double s, const VectorXd& y) {
-    out.path.push_back(y.head(n));
+    out.path.emplace_back(y.head(n));
     out.ee_path.push_back(robot.EndEffectorPosition(out.path.back()));
     out.max_line_error = std::max(out.max_line_error, (out.ee_path.back() - x0 - s * dx).norm());
   };
