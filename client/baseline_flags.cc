@@ -65,7 +65,8 @@ void SetBaselinePaths(const BaselineFlag& flag, const v1::Baseline& joint,
     for (const v1::Point3& p : joint.ee_path())
       trajectory->baseline_ee.push_back({p.x(), p.y(), p.z()});
   }
-  if (flag.pinv()) {
+  // A pinv baseline stopped at its start (a singular start) has one point: nothing to draw.
+  if (flag.pinv() && pinv.ee_path_size() >= 2) {
     for (const v1::Point3& p : pinv.ee_path()) trajectory->pinv_ee.push_back({p.x(), p.y(), p.z()});
   }
 }

@@ -257,6 +257,12 @@ class PinvBaselines(WithServer):
                 self.assertRegex(out, r"pinv baseline:\s+not available: SINGULAR: J M.* singular")
                 self.assertRegex(out, r"shortest under the metric:\s+geodesic \(geodesic "
                                       r"[0-9.]+ < joint interpolation [0-9.]+\)")
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "c.svg")
+            self.cli("solve", "--example", "c", "--baseline", "all", "--plot", path)
+            ids = [c.get("data-series") for c in curves(path)[1]]
+            self.assertIn("baseline-ee", ids)
+            self.assertNotIn("pinv-ee", ids)  # a single point at the singular start
 
     def test_bent_case_c_compares_three_lengths_and_draws_the_pinv_path(self):
         with tempfile.TemporaryDirectory() as d:
