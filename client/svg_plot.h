@@ -107,10 +107,10 @@ std::string RenderSvg(const std::string& title, const std::vector<PlotPanel>& pa
                       const std::string& figure = "plot");
 
 /// The figure for a trajectory: joint angles, joint rates, metric speed against time and, when
-/// the end effector is known, its path in the x-y plane with the baseline (if any) overlaid and,
+/// the end effector is known, its path in the x-y plane with the baselines (if any) overlaid and,
 /// when the samples carry chain points, the arm drawn at kArmPoses evenly spaced times (faint
-/// first, strong last; in both projections for spatial arms).
-/// Curves: 2·dof + 1 (speed) + 1 (end-effector path, if known) + 1 (baseline, if given).
+/// first, strong last; in both projections for spatial arms); then the time law's panels
+/// (svg_time_law.h). Curves: ExpectedCurveCount().
 std::vector<PlotPanel> TrajectoryPanels(const Trajectory& trajectory);
 
 /// Number of class="curve" polylines TrajectoryPanels() produces for this trajectory.

@@ -52,8 +52,10 @@ std::int64_t EstimateBatchMessageBytes(std::int64_t items, std::int64_t samples_
 
 std::int64_t EstimateAnswerBytes(std::int64_t samples, int dof, bool chain_points) {
   const std::int64_t per_sample = SampleBytes(dof, chain_points);
-  // The summary: fixed fields, message, v0/q1_target/wrap and a 101-sample baseline.
-  const std::int64_t summary = 16 * 1024 + 101 * (8 * std::int64_t{dof} + 48);
+  // The summary: fixed fields, messages, v0/q1_target/wrap, two 101-sample baselines (joint
+  // interpolation and pseudo-inverse) and a time-optimal law's phase plane (5 curves of up to
+  // 1001 doubles).
+  const std::int64_t summary = 16 * 1024 + 2 * 101 * (8 * std::int64_t{dof} + 48) + 5 * 1001 * 9;
   return samples * per_sample + summary;
 }
 
