@@ -25,9 +25,15 @@ target_link_libraries(geodesic_cli_health_proto PUBLIC protobuf::libprotobuf gRP
 
 # Output formatting, plotting and parsing without gRPC, so they can be tested on their own.
 add_library(geodesic_cli_format STATIC output_format.cc svg_plot.cc svg_time_law.cc vector_parse.cc
-                                       paper_examples.cc)
+                                       paper_examples.cc surface_embedding.cc svg_surface.cc)
 target_include_directories(geodesic_cli_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(geodesic_cli_format PRIVATE geodesic_warnings)
+
+# The client's gRPC helpers that tests use on their own: error printing, the surface figure
+# fed by EvaluateMetric.
+add_library(geodesic_cli_rpc STATIC rpc_error.cc surface_figure.cc)
+target_link_libraries(geodesic_cli_rpc PUBLIC geodesic_cli_format geodesic_proto
+                      geodesic_rpc_support gRPC::grpc++ PRIVATE geodesic_warnings)
 
 add_executable(geodesic_cli
   main.cc
@@ -41,10 +47,10 @@ add_executable(geodesic_cli
   cmd_solve.cc
   proto_output.cc
   repeat.cc
-  rpc_error.cc
+  surface_flags.cc
   time_law_flags.cc)
 set_target_properties(geodesic_cli PROPERTIES OUTPUT_NAME geodesic)
-target_link_libraries(geodesic_cli PRIVATE geodesic_cli_format geodesic_proto geodesic_rpc_support
+target_link_libraries(geodesic_cli PRIVATE geodesic_cli_rpc geodesic_cli_format geodesic_proto geodesic_rpc_support
                       geodesic_cli_health_proto CLI11::CLI11 gRPC::grpc++ geodesic_warnings)
 install(TARGETS geodesic_cli RUNTIME DESTINATION bin)
 # GCC 12 reports a false -Wnull-dereference inside CLI11's own CLI::detail::split (inlined into

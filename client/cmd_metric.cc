@@ -8,6 +8,7 @@
 #include "output_format.h"
 #include "proto_output.h"
 #include "rpc_error.h"
+#include "surface_flags.h"
 
 namespace geodesic::cli {
 namespace {
@@ -19,6 +20,7 @@ struct MetricFlags {
   ModelOptions model;
   std::string q;
   bool derivatives = false;
+  std::string surface;
   bool print_request = false;
 };
 
@@ -136,8 +138,13 @@ int RunMetric(const MetricFlags& f) {
   std::shared_ptr<grpc::Channel> channel = Connect(f.connection, &exit_code);
   if (!channel) return exit_code;
   std::unique_ptr<v1::GeodesicService::Stub> stub = v1::GeodesicService::NewStub(channel);
-  return RunRepeated(f.connection,
-                     [&](bool quiet) { return MetricOnce(f, request, *stub, quiet); });
+  const int code =
+      RunRepeated(f.connection, [&](bool quiet) { return MetricOnce(f, request, *stub, quiet); });
+  if (code != kExitOk || f.surface.empty()) return code;
+  return PlotSurface(
+      f.connection, *stub, request.robot(), request.metric(), {}, q,
+      "Riemannian surface (Fig. 5): " + DescribeQuery(request.robot(), request.metric()),
+      f.surface);
 }
 
 }  // namespace
@@ -154,6 +161,7 @@ void AddMetricCommand(CLI::App* parent, CommandAction* run) {
                   "Configuration, rad (deg with --degrees), comma-separated; with --example the "
                   "paper's q0");
   app->add_flag("--derivatives", flags->derivatives, "Also print ∂g/∂q_k");
+  AddSurfaceOption(app, "--surface", false, &flags->surface);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunMetric(*flags); }; });

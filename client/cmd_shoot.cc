@@ -10,6 +10,7 @@
 #include "output_format.h"
 #include "proto_output.h"
 #include "rpc_error.h"
+#include "surface_flags.h"
 #include "svg_plot.h"
 #include "time_law_flags.h"
 
@@ -28,7 +29,7 @@ struct ShootFlags {
   long max_steps = 1'000'000;
   int batch_size = 0;
   int rows = 11;
-  std::string plot;
+  std::string plot, plot_surface;
   bool print_request = false;
   TimeOptimalFlags time_optimal;
   CLI::App* app = nullptr;
@@ -143,6 +144,11 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
                 << " curves)\n";
     }
   }
+  if (!f.plot_surface.empty() && !trajectory.points.empty()) {
+    const int code = PlotSurface(f.connection, stub, request.robot(), request.metric(), trajectory,
+                                 {}, "Riemannian surface (Fig. 5): " + query, f.plot_surface);
+    if (code != kExitOk) result.exit_code = code;
+  }
   return result;
 }
 
@@ -228,6 +234,7 @@ void AddShootCommand(CLI::App* parent, CommandAction* run) {
                   "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
                   "end-effector path with the joint-interpolation baseline (Fig. 3a vs 3b) and "
                   "the metric speed");
+  AddSurfaceOption(app, "--plot-surface", true, &flags->plot_surface);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunShoot(*flags); }; });

@@ -11,6 +11,7 @@
 #include "output_format.h"
 #include "proto_output.h"
 #include "rpc_error.h"
+#include "surface_flags.h"
 #include "svg_plot.h"
 #include "time_law_flags.h"
 #include "vector_parse.h"
@@ -34,7 +35,7 @@ struct SolveFlags {
   TimeOptimalFlags time_optimal;
   int batch_size = 0;
   int rows = 11;
-  std::string plot;
+  std::string plot, plot_surface;
   bool print_request = false;
   std::string progress = "auto";
   std::string method = "auto";
@@ -186,6 +187,11 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
       std::cout << "plot written to " << f.plot << " (" << ExpectedCurveCount(trajectory)
                 << " curves)\n";
     }
+  }
+  if (!f.plot_surface.empty() && !trajectory.points.empty()) {
+    const int code = PlotSurface(f.connection, stub, request.robot(), request.metric(), trajectory,
+                                 {}, "Riemannian surface (Fig. 5): " + query, f.plot_surface);
+    if (code != kExitOk) result.exit_code = code;
   }
   return result;
 }
@@ -366,6 +372,7 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
                   "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
                   "end-effector path with the joint-interpolation baseline overlaid (Fig. 3a vs "
                   "3b) and the metric speed");
+  AddSurfaceOption(app, "--plot-surface", true, &flags->plot_surface);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunSolve(*flags); }; });

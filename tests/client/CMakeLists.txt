@@ -27,3 +27,12 @@ add_test(NAME client.python_package
          COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_package.py
                  $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
 set_tests_properties(client.python_package PROPERTIES TIMEOUT 300 LABELS "client;python")
+
+# The Riemannian surface (Fig. 5): the embedding on closed-form metrics and fed by an in-process
+# server.
+add_executable(client_test_surface_embedding test_surface_embedding.cc)
+target_include_directories(client_test_surface_embedding PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_link_libraries(client_test_surface_embedding PRIVATE geodesic_cli_rpc geodesic_server_lib
+                      geodesic_warnings GTest::gtest GTest::gtest_main)
+gtest_discover_tests(client_test_surface_embedding TEST_PREFIX "client." DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 120 LABELS client)
