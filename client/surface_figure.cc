@@ -63,10 +63,9 @@ bool CheckThetaOneIndependence(v1::GeodesicService::Stub& stub, const ContextPre
             {worst, std::abs(r.g().data(i) - reference.g().data(i)), std::abs(r.dg(0).data(i))});
       }
       if (worst > 1e-12 * std::max(scale, 1e-300)) {
-        *error = "the metric depends on theta1 (g or dg/dtheta1 changes by " +
-                 FormatNumber(worst, 3) + " at q = (" + FormatNumber(q1, 3) + ", " +
-                 FormatNumber(q2, 3) +
-                 ")): the surface of revolution needs a metric of theta2 only";
+        *error = "the metric depends on θ1 (g or ∂g/∂θ1 changes by " + FormatNumber(worst, 3) +
+                 " at q = (" + FormatNumber(q1, 3) + ", " + FormatNumber(q2, 3) +
+                 ")): the surface of revolution needs a metric of θ2 only";
         return false;
       }
     }
@@ -170,18 +169,19 @@ int WriteSurfaceFigure(v1::GeodesicService::Stub& stub, const ContextPreparer& p
   if (!summary) return kExitOk;
   out << "surface written to " << path << " (k " << FormatNumber(surface.k(), 6) << ", "
       << (surface.full_turn() ? "full turn" : "partial angle") << ", " << surface.sheets().size()
-      << " sheet(s), " << stats.facets << " facets, " << stats.theta1_lines << " theta1 lines, "
-      << stats.theta2_lines << " theta2 lines";
+      << " sheet(s), " << stats.facets << " facets, " << stats.theta1_lines << " θ1 lines, "
+      << stats.theta2_lines << " θ2 lines";
   if (!figure.curve_theta1.empty()) out << ", geodesic " << stats.curve_points << " samples";
   if (stats.curve_dropped > 0) out << " (" << stats.curve_dropped << " in clipped bands)";
   out << ")\n";
   out << "surface isometry check: max |I - g|/|g| = " << FormatNumber(info.isometry_error, 3)
       << " at " << info.isometry_points << " points (server g between the " << surface.evaluations()
-      << " sampled theta2)\n";
+      << " sampled θ2)\n";
   if (!surface.singular_points().empty()) {
-    out << "surface: g singular at theta2 =";
-    for (double s : surface.singular_points()) out << ' ' << FormatNumber(s, 6);
-    out << " (bands of +-" << SurfaceEmbedding::kBand << " rad clipped)\n";
+    out << "surface: g singular at θ2 =";
+    for (double s : surface.singular_points())
+      out << ' ' << FormatNumber(std::abs(s) < 5e-5 ? 0.0 : s, 6);
+    out << " (bands of ±" << SurfaceEmbedding::kBand << " rad clipped)\n";
   }
   return kExitOk;
 }

@@ -37,6 +37,13 @@ std::string Num(double v, int digits = 4) {
   return buf;
 }
 
+// Four decimals, without "-0.0000".
+std::string Fixed(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4f", std::abs(v) < 5e-5 ? 0.0 : v);
+  return buf;
+}
+
 // An orthographic (axonometric) view from azimuth 35° and the given elevation; depth grows
 // towards the eye.
 struct View {
@@ -131,6 +138,7 @@ class Renderer {
   std::vector<Line> grid_;
   SurfaceCurve curve_;
   double eps_ = 0.0;
+  bool flat_ = false;  ///< z constant: all sheets in one plane
 };
 
 void Renderer::ChooseTheta1Range() {
@@ -180,18 +188,10 @@ void Renderer::BuildFacets() {
     }
   }
   // Sheets that overlap in one plane (the arc-length disc, elbow up over elbow down) cannot be
-  // ordered by depth: later sheets are drawn over earlier ones there.
-  double zlo = kInf, zhi = -kInf, rmax = 0.0;
-  for (const Facet& f : facets_) {
-    for (const Vec3& c : f.corners) {
-      zlo = std::min(zlo, c[2]);
-      zhi = std::max(zhi, c[2]);
-      rmax = std::max(rmax, std::hypot(c[0], c[1]));
-    }
-  }
-  const double bias = 0.01 * std::max(rmax, zhi - zlo);
+  // ordered by depth: there the later sheet is drawn over the earlier one.
   std::sort(facets_.begin(), facets_.end(), [&](const Facet& a, const Facet& b) {
-    return a.depth + bias * a.sheet < b.depth + bias * b.sheet;
+    if (flat_ && a.sheet != b.sheet) return a.sheet < b.sheet;
+    return a.depth < b.depth;
   });
 }
 
@@ -315,6 +315,7 @@ std::string Renderer::Render() {
     }
   }
   if (zhi - zlo < 0.1 * rmax) view_ = View(55.0);
+  flat_ = zhi - zlo <= 1e-9 * rmax;
   BuildFacets();
   BuildLines();
   Fit();
@@ -437,7 +438,7 @@ std::vector<std::pair<std::string, std::string>> SurfaceNotes(const SurfaceEmbed
   }
   if (!surface.singular_points().empty()) {
     std::string where;
-    for (double s : surface.singular_points()) where += (where.empty() ? "" : ", ") + Num(s);
+    for (double s : surface.singular_points()) where += (where.empty() ? "" : ", ") + Fixed(s);
     notes.push_back({"clipped", "g is singular at θ2 = " + where + " rad: bands of ±" +
                                     Num(SurfaceEmbedding::kBand) +
                                     " rad around them are clipped, leaving " +

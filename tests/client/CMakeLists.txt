@@ -14,7 +14,7 @@ if(NOT TARGET geodesic_cli OR NOT TARGET geodesic_server)
 endif()
 set(_py /usr/bin/python3)
 foreach(suite Formats CaseACsv Json Svg RealArms TimeOptimal ExitCodes PaperExamples Progress
-              LoadBalancing TlsAndToken Batch)
+              LoadBalancing TlsAndToken Batch Surface)
   add_test(NAME client.${suite}
            COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/cli_e2e_test.py $<TARGET_FILE:geodesic_cli>
                    $<TARGET_FILE:geodesic_server> ${suite})

@@ -237,6 +237,122 @@ class Svg(WithServer):
         self.assertIn("cannot write /nonexistent-dir/x.svg", r.stderr)
 
 
+SVG_NS = "{http://www.w3.org/2000/svg}"
+
+
+def svg_points(element):
+    nums = [float(v) for v in element.get("points").replace(",", " ").split()]
+    return list(zip(nums[0::2], nums[1::2]))
+
+
+class Surface(WithServer):
+    """The Riemannian surface (paper Fig. 5): metric --surface, shoot/solve --plot-surface."""
+
+    def load(self, path):
+        root = ET.parse(path).getroot()  # raises on invalid XML
+        self.assertEqual(root.get("data-figure"), "surface")
+        _, _, width, height = (float(v) for v in root.get("viewBox").split())
+        # Nothing outside the canvas: every point, circle and text anchor.
+        for e in root.iter():
+            pts = svg_points(e) if e.get("points") is not None else []
+            if e.tag == SVG_NS + "circle":
+                r = float(e.get("r"))
+                cx, cy = float(e.get("cx")), float(e.get("cy"))
+                pts += [(cx - r, cy - r), (cx + r, cy + r)]
+            if e.tag == SVG_NS + "text":
+                pts.append((float(e.get("x")), float(e.get("y"))))
+            for x, y in pts:
+                self.assertTrue(0 <= x <= width and 0 <= y <= height, (e.tag, x, y))
+        with open(path) as f:
+            text = f.read()
+        self.assertNotIn("nan", text.lower())
+        self.assertNotIn("inf", text.lower().replace("font", ""))
+        return root
+
+    def count(self, root, attribute, value=None):
+        return [e for e in root.iter() if e.get(attribute) is not None and
+                (value is None or e.get(attribute) == value)]
+
+    def lines(self, root, kind):
+        return {e.get("data-line") for e in self.count(root, "data-grid", kind)}
+
+    def notes(self, root):
+        return {e.get("data-note"): e.text for e in root.iter(SVG_NS + "text")
+                if e.get("data-note")}
+
+    def test_metric_surface_kinetic_is_a_full_turn(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "surface.svg")
+            out = self.cli("metric", "--robot", "planar2r", "--metric", "kinetic", "--q",
+                           "0.5,1", "--surface", path).stdout
+            m = re.search(r"surface written to .* \(k 1, full turn, 1 sheet\(s\), (\d+) facets, "
+                          r"(\d+) θ1 lines, (\d+) θ2 lines\)", out)
+            self.assertIsNotNone(m, out)
+            # The first fundamental form against the server's g between the sampled θ2.
+            err = float(re.search(r"isometry check: max \|I - g\|/\|g\| = (\S+) at 8 points",
+                                  out).group(1))
+            self.assertLess(err, 1e-9)
+            root = self.load(path)
+            self.assertEqual(root.get("data-full-turn"), "true")
+            self.assertEqual(len(self.count(root, "data-facet")), int(m.group(1)))
+            self.assertEqual(len(self.lines(root, "theta1")), int(m.group(2)))
+            self.assertEqual(len(self.lines(root, "theta2")), int(m.group(3)))
+            self.assertEqual(len(self.count(root, "data-marker", "q")), 1)
+            self.assertEqual(self.count(root, "data-curve"), [])
+            # Hidden parts of the grid are drawn dashed: the back of the barrel is there.
+            self.assertTrue(self.count(root, "data-hidden", "1"))
+            notes = self.notes(root)
+            self.assertIn("full-turn", notes)
+            # A partial angle needs |d√g11/dσ| > 1, which no metric the server offers reaches
+            # (θ1 rotates the arm rigidly: √g11 is 1-Lipschitz); the gtest covers it with a
+            # synthetic metric.
+            self.assertNotIn("partial-angle", notes)
+            self.assertNotIn("Partial angle", out)
+
+    def test_shoot_arc_length_geodesic_is_straight_on_the_flat_disc(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "a.svg")
+            out = self.cli("shoot", "--example", "a", "--plot-surface", path).stdout
+            self.assertIn("2 sheet(s)", out)
+            self.assertIn("geodesic 101 samples", out)
+            self.assertRegex(out, r"g singular at θ2 = -3.14159 0 ")
+            root = self.load(path)
+            self.assertEqual(root.get("data-sheets"), "2")
+            self.assertIn("clipped", self.notes(root))
+            pts = []
+            for e in self.count(root, "data-curve", "geodesic"):
+                pts += svg_points(e)
+            self.assertGreaterEqual(len(pts), 101)
+            # Case (a) moves the tip on a straight line; the surface is the workspace disc, so
+            # the drawn curve (an orthographic image of a plane) is straight too.
+            (x0, y0), (x1, y1) = pts[0], pts[-1]
+            length = math.hypot(x1 - x0, y1 - y0)
+            self.assertGreater(length, 100)
+            for x, y in pts:
+                self.assertLess(abs((x - x0) * (y1 - y0) - (y - y0) * (x1 - x0)) / length, 0.05)
+            self.assertEqual(len(self.count(root, "data-marker", "start")), 1)
+            self.assertEqual(len(self.count(root, "data-marker", "end")), 1)
+
+    def test_solve_kinetic_plot_surface(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "k.svg")
+            out = self.cli("solve", "--robot", "planar2r", "--metric", "kinetic", "--q0",
+                           "0.5,1", "--q1", "2.5,-2.8", "--nodes", "32", "--plot-surface",
+                           path, "--format", "csv").stdout
+            self.assertTrue(out.startswith("t,"))  # the summary stays out of the CSV
+            root = self.load(path)
+            self.assertTrue(self.count(root, "data-curve", "geodesic"))
+
+    def test_refusals(self):
+        r = self.cli("shoot", "--example", "c", "--plot-surface", "/tmp/never-written.svg",
+                     expect=EXIT_USAGE)
+        self.assertIn("the surface needs a 2-joint arm; this one has 3 joints", r.stderr)
+        self.assertFalse(os.path.exists("/tmp/never-written.svg"))
+        r = self.cli("metric", "--example", "a", "--surface", "/nonexistent-dir/s.svg",
+                     expect=6)
+        self.assertIn("cannot write /nonexistent-dir/s.svg", r.stderr)
+
+
 PANDA_URDF = os.path.join(HERE, "..", "..", "core", "robots", "panda.urdf")
 
 
