@@ -138,7 +138,7 @@ MetricAt SurfaceEmbedding::Metric(double theta2) const {
   if (domain_.periodic) {
     const size_t modes = (coef_[0].size() - 1) / 2;
     for (int e = 0; e < 3; ++e) {
-      const std::vector<double>& c = coef_[e];
+      const std::vector<double>& c = coef_[static_cast<size_t>(e)];
       v[e] = c[0];
       d[e] = 0.0;
       for (size_t m = 1; m <= modes; ++m) {
@@ -151,8 +151,8 @@ MetricAt SurfaceEmbedding::Metric(double theta2) const {
     const double half = 0.5 * (domain_.upper - domain_.lower);
     const double t = (x - domain_.lower) / half - 1.0;
     for (int e = 0; e < 3; ++e) {
-      v[e] = ChebEval(coef_[e], t);
-      d[e] = ChebEval(ChebDerivative(coef_[e]), t) / half;
+      v[e] = ChebEval(coef_[static_cast<size_t>(e)], t);
+      d[e] = ChebEval(ChebDerivative(coef_[static_cast<size_t>(e)]), t) / half;
     }
   }
   return {v[0], v[1], v[2], d[0], d[1], d[2]};
@@ -188,8 +188,9 @@ bool SurfaceEmbedding::Sample(const MetricSampler& sampler, std::string* error) 
     double scale = 0.0, tail = 0.0;
     for (int e = 0; e < 3; ++e) {
       std::vector<double> f;
+      f.reserve(values.size());
       for (const MetricAt& m : values) f.push_back(e == 0 ? m.g11 : e == 1 ? m.g12 : m.g22);
-      std::vector<double>& c = coef_[e];
+      std::vector<double>& c = coef_[static_cast<size_t>(e)];
       if (periodic) {
         // a0, then (a_m, b_m) for m < n/2 (the Nyquist mode must have decayed).
         c.assign(static_cast<size_t>(n - 1), 0.0);
@@ -197,9 +198,9 @@ bool SurfaceEmbedding::Sample(const MetricSampler& sampler, std::string* error) 
         for (int m = 1; m < n / 2; ++m) {
           for (int j = 0; j < n; ++j) {
             const double x = nodes[static_cast<size_t>(j)];
-            c[static_cast<size_t>(2 * m - 1)] +=
+            c[2 * static_cast<size_t>(m) - 1] +=
                 2.0 * f[static_cast<size_t>(j)] * std::cos(m * x) / n;
-            c[static_cast<size_t>(2 * m)] += 2.0 * f[static_cast<size_t>(j)] * std::sin(m * x) / n;
+            c[2 * static_cast<size_t>(m)] += 2.0 * f[static_cast<size_t>(j)] * std::sin(m * x) / n;
           }
         }
         double nyquist = 0.0;
@@ -251,8 +252,8 @@ void SurfaceEmbedding::FindSingularBands() {
   auto q = [&](double x) { return Regularity(Metric(x), scale); };
   std::vector<double> found;
   for (int i = 0; i <= kScan; ++i) {
-    const double left = i > 0 ? qs[static_cast<size_t>(i - 1)] : kInf;
-    const double right = i < kScan ? qs[static_cast<size_t>(i + 1)] : kInf;
+    const double left = i > 0 ? qs[static_cast<size_t>(i) - 1] : kInf;
+    const double right = i < kScan ? qs[static_cast<size_t>(i) + 1] : kInf;
     const double here = qs[static_cast<size_t>(i)];
     if (here > left || here > right) continue;
     const double a = xs[static_cast<size_t>(std::max(0, i - 1))];

@@ -176,7 +176,7 @@ void Renderer::BuildFacets() {
         Facet f;
         f.sheet = static_cast<int>(s);
         const MeridianPoint& m0 = meridian[static_cast<size_t>(j)];
-        const MeridianPoint& m1 = meridian[static_cast<size_t>(j + 1)];
+        const MeridianPoint& m1 = meridian[static_cast<size_t>(j) + 1];
         f.corners = {surface_.Point(a, m0), surface_.Point(b, m0), surface_.Point(b, m1),
                      surface_.Point(a, m1)};
         const Vec3 n =
@@ -287,6 +287,7 @@ void Renderer::EmitLine(const std::vector<Vec3>& run, const std::string& attribu
                         std::ostringstream& svg) const {
   if (run.size() < 2) return;
   std::vector<bool> hidden;
+  hidden.reserve(run.size());
   for (const Vec3& p : run) hidden.push_back(Hidden(p));
   size_t from = 0;
   while (from + 1 < run.size()) {
@@ -337,14 +338,15 @@ std::string Renderer::Render() {
                            "faint.";
   if (!figure_.curve_theta1.empty()) {
     curve_note +=
-        " Bold red: the geodesic (" + std::to_string(curve_.points()) + " samples" +
+        " Bold red: the geodesic, green dot at its start, red at its end (" +
+        std::to_string(curve_.points()) + " samples" +
         (curve_.dropped ? ", " + std::to_string(curve_.dropped) + " in clipped bands not drawn"
                         : "") +
         ").";
   }
   for (const std::string& line : Wrap(curve_note)) {
     caption.push_back(line);
-    caption_tags.push_back("grid");
+    caption_tags.emplace_back("grid");
   }
   const int height = static_cast<int>(kTop + kPlotHeight + 24 + 18 * caption.size() + 10);
   stats_->width = kWidth;
@@ -421,28 +423,29 @@ std::string Renderer::Render() {
 std::vector<std::pair<std::string, std::string>> SurfaceNotes(const SurfaceEmbedding& surface,
                                                               double theta1_lo, double theta1_hi) {
   std::vector<std::pair<std::string, std::string>> notes;
-  notes.push_back({"construction",
-                   "Isometric embedding of (θ1, θ2; g) in R³ as a surface of revolution: "
-                   "φ = k (θ1 + h(θ2)), r = √g11 / k, h′ = g12/g11, meridian arc length "
-                   "dσ = √(det g / g11) dθ2, dz = √(dσ² − dr²)."});
+  notes.emplace_back("construction",
+                     "Isometric embedding of (θ1, θ2; g) in R³ as a surface of revolution: "
+                     "φ = k (θ1 + h(θ2)), r = √g11 / k, h′ = g12/g11, meridian arc length "
+                     "dσ = √(det g / g11) dθ2, dz = √(dσ² − dr²).");
   if (surface.full_turn()) {
-    notes.push_back({"full-turn", "k = 1 (max |d√g11/dσ| = " + Num(surface.max_slope()) +
-                                      " ≤ 1): θ1 covers a full turn of the surface."});
+    notes.emplace_back("full-turn", "k = 1 (max |d√g11/dσ| = " + Num(surface.max_slope()) +
+                                        " ≤ 1): θ1 covers a full turn of the surface.");
   } else {
-    notes.push_back({"partial-angle",
-                     "Partial angle: |d√g11/dσ| reaches " + Num(surface.max_slope()) +
-                         " > 1, so no full turn exists; k = " + Num(surface.k()) +
-                         " and one turn of the surface covers θ1 over 2π/k = " +
-                         Num(surface.theta1_span()) + " rad only (drawn: θ1 in [" + Num(theta1_lo) +
-                         ", " + Num(theta1_hi) + "]); other θ1 wrap around onto it."});
+    notes.emplace_back(
+        "partial-angle",
+        "Partial angle: |d√g11/dσ| reaches " + Num(surface.max_slope()) +
+            " > 1, so no full turn exists; k = " + Num(surface.k()) +
+            " and one turn of the surface covers θ1 over 2π/k = " + Num(surface.theta1_span()) +
+            " rad only (drawn: θ1 in [" + Num(theta1_lo) + ", " + Num(theta1_hi) +
+            "]); other θ1 wrap around onto it.");
   }
   if (!surface.singular_points().empty()) {
     std::string where;
     for (double s : surface.singular_points()) where += (where.empty() ? "" : ", ") + Fixed(s);
-    notes.push_back({"clipped", "g is singular at θ2 = " + where + " rad: bands of ±" +
-                                    Num(SurfaceEmbedding::kBand) +
-                                    " rad around them are clipped, leaving " +
-                                    std::to_string(surface.sheets().size()) + " sheet(s)."});
+    notes.emplace_back("clipped", "g is singular at θ2 = " + where + " rad: bands of ±" +
+                                      Num(SurfaceEmbedding::kBand) +
+                                      " rad around them are clipped, leaving " +
+                                      std::to_string(surface.sheets().size()) + " sheet(s).");
   }
   return notes;
 }
