@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <regex>
@@ -386,6 +387,66 @@ TEST(ServerSurface, MatchesTheClosedForms) {
   EXPECT_DOUBLE_EQ(s.sheets()[0].lo, -2.0);
   EXPECT_DOUBLE_EQ(s.sheets()[0].hi, 2.5);
   ExpectIsometry(s, kinetic);
+}
+
+// A service whose metric depends on θ1 by `tilt` (no real arm's does): the surface is refused.
+class TiltedMetricService final : public v1::GeodesicService::Service {
+ public:
+  explicit TiltedMetricService(double tilt) : tilt_(tilt) {}
+  grpc::Status EvaluateMetric(grpc::ServerContext*, const v1::EvaluateMetricRequest* request,
+                              v1::EvaluateMetricResponse* response) override {
+    const double q1 = request->q(0), q2 = request->q(1);
+    MetricAt m = Planar2R{}.At(q2);
+    m.g22 += tilt_ * std::sin(q1);
+    auto fill = [](v1::Matrix* out, double a, double b, double c) {
+      out->set_rows(2);
+      out->set_cols(2);
+      for (double v : {a, b, b, c}) out->add_data(v);
+    };
+    fill(response->mutable_g(), m.g11, m.g12, m.g22);
+    fill(response->add_dg(), 0.0, 0.0, tilt_ * std::cos(q1));
+    fill(response->add_dg(), m.d11, m.d12, m.d22);
+    for (int i = 0; i < 2; ++i) {
+      v1::Joint* joint = response->mutable_chain()->add_joints();
+      joint->set_type(v1::JOINT_TYPE_CONTINUOUS);
+      joint->set_lower(-std::numeric_limits<double>::infinity());
+      joint->set_upper(std::numeric_limits<double>::infinity());
+    }
+    return grpc::Status::OK;
+  }
+
+ private:
+  double tilt_;
+};
+
+TEST(ServerSurface, RefusesAMetricThatDependsOnThetaOne) {
+  for (double tilt : {0.0, 1e-3}) {
+    TiltedMetricService service(tilt);
+    int port = 0;
+    grpc::ServerBuilder builder;
+    builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+    builder.RegisterService(&service);
+    std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+    ASSERT_TRUE(server);
+    auto stub = v1::GeodesicService::NewStub(grpc::CreateChannel(
+        "127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
+    const ContextPreparer prepare = [](grpc::ClientContext* context) {
+      context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+    };
+    SurfaceEmbedding s;
+    ServerSurfaceInfo info;
+    std::string error;
+    const bool built =
+        BuildServerSurface(*stub, prepare, v1::Robot(), v1::Metric(), &s, &info, &error);
+    if (tilt == 0.0) {
+      EXPECT_TRUE(built) << error;  // the fake itself is a valid metric of θ2
+      ExpectIsometry(s, Planar2R{});
+    } else {
+      EXPECT_FALSE(built);
+      EXPECT_NE(error.find("the metric depends on θ1"), std::string::npos) << error;
+    }
+    server->Shutdown();
+  }
 }
 
 }  // namespace
