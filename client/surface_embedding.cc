@@ -152,7 +152,7 @@ MetricAt SurfaceEmbedding::Metric(double theta2) const {
     const double t = (x - domain_.lower) / half - 1.0;
     for (int e = 0; e < 3; ++e) {
       v[e] = ChebEval(coef_[static_cast<size_t>(e)], t);
-      d[e] = ChebEval(ChebDerivative(coef_[static_cast<size_t>(e)]), t) / half;
+      d[e] = ChebEval(dcoef_[static_cast<size_t>(e)], t) / half;
     }
   }
   return {v[0], v[1], v[2], d[0], d[1], d[2]};
@@ -211,6 +211,7 @@ bool SurfaceEmbedding::Sample(const MetricSampler& sampler, std::string* error) 
         tail = std::max({tail, Tail(c, static_cast<size_t>(n / 2)), std::abs(nyquist)});
       } else {
         c = ChebCoefficients(f);
+        dcoef_[static_cast<size_t>(e)] = ChebDerivative(c);
         tail = std::max(tail, Tail(c, static_cast<size_t>(3 * n / 4)));
       }
       scale = std::max(scale, MaxAbs(c));

@@ -108,8 +108,9 @@ class SurfaceEmbedding {
 
   Theta2Domain domain_;
   double start_ = 0.0;  ///< periodic: the domain is [start_, start_ + 2π)
-  std::array<std::vector<double>, 3>
-      coef_;  ///< g11, g12, g22: Fourier (a0, a1, b1, a2, b2, ...) or Chebyshev
+  /// g11, g12, g22: Fourier (a0, a1, b1, a2, b2, ...) or Chebyshev series, and (Chebyshev
+  /// only) their derivatives' series.
+  std::array<std::vector<double>, 3> coef_, dcoef_;
   std::vector<double> singular_;
   std::vector<Sheet> sheets_;
   std::vector<std::vector<Panel>> panels_;         ///< per sheet
