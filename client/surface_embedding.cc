@@ -19,7 +19,10 @@ constexpr double kSingularTol = 1e-9;
 constexpr double kSlopeTol = 1e-9;
 constexpr int kMinSamples = 16, kMaxSamples = 1024;
 constexpr int kPanelNodes = 33;
-constexpr int kMaxPanelDepth = 40;
+// Bounds on the adaptive panels of one sheet: an integrand that is not smooth (a kink where
+// |dr/dσ| touches 1, rounding noise) stops the splitting there instead of running away.
+constexpr int kMaxPanelDepth = 20;
+constexpr size_t kMaxPanels = 2000;
 
 // ---- Chebyshev series on t ∈ [-1, 1] ----
 
@@ -371,7 +374,7 @@ bool SurfaceEmbedding::IntegrateSheets(std::string* error) {
         c[e] = ChebCoefficients(f[e]);
         resolved = resolved && Tail(c[e], kPanelNodes - 4) <= 1e-14 * (1.0 + MaxAbs(c[e]));
       }
-      if (!resolved && p.depth < kMaxPanelDepth) {
+      if (!resolved && p.depth < kMaxPanelDepth && panels.size() + todo.size() < kMaxPanels) {
         const double mid = 0.5 * (p.a + p.b);
         todo.push_back({mid, p.b, p.depth + 1});
         todo.push_back({p.a, mid, p.depth + 1});

@@ -161,7 +161,7 @@ void Renderer::BuildFacets() {
   for (size_t s = 0; s < surface_.sheets().size(); ++s) {
     const Sheet& sheet = surface_.sheets()[s];
     const int along = std::max(
-        6, static_cast<int>(std::lround(kFacetsAlong * (sheet.hi - sheet.lo) / (2 * kPi))));
+        12, static_cast<int>(std::lround(kFacetsAlong * (sheet.hi - sheet.lo) / (2 * kPi))));
     std::vector<MeridianPoint> meridian(static_cast<size_t>(along + 1));
     for (int j = 0; j <= along; ++j) {
       // The sheet's own ends: no wrapping (a periodic sheet's end is its start + 2π).

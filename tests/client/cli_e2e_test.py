@@ -245,6 +245,25 @@ def svg_points(element):
     return list(zip(nums[0::2], nums[1::2]))
 
 
+ARM2_URDF = """<?xml version="1.0"?>
+<robot name="arm2">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0 0 0.2"/><mass value="2"/>
+    <inertia ixx="0.02" iyy="0.02" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.4 0 0"/><mass value="1"/>
+    <inertia ixx="0.005" iyy="0.02" izz="0.02" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="tool"/>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.1 0 0.4"/><axis xyz="0 1 0"/>
+    <limit lower="-2" upper="2.5" effort="10" velocity="2"/></joint>
+  <joint name="jt" type="fixed"><parent link="l2"/><child link="tool"/>
+    <origin xyz="0.8 0 0"/></joint>
+</robot>
+"""
+
+
 class Surface(WithServer):
     """The Riemannian surface (paper Fig. 5): metric --surface, shoot/solve --plot-surface."""
 
@@ -342,6 +361,26 @@ class Surface(WithServer):
             self.assertTrue(out.startswith("t,"))  # the summary stays out of the CSV
             root = self.load(path)
             self.assertTrue(self.count(root, "data-curve", "geodesic"))
+
+    def test_two_joint_urdf_arm_with_a_bounded_elbow(self):
+        # Joint 2 is bounded (Chebyshev in θ2) and perpendicular to joint 1; under the arc-length
+        # metric g is singular where the tip passes joint 1's axis. (This case once made the
+        # adaptive panels split without end.)
+        with tempfile.TemporaryDirectory() as d:
+            urdf = os.path.join(d, "arm2.urdf")
+            with open(urdf, "w") as f:
+                f.write(ARM2_URDF)
+            for metric in ("kinetic", "arc-length"):
+                with self.subTest(metric=metric):
+                    path = os.path.join(d, metric + ".svg")
+                    out = self.cli("metric", "--urdf", urdf, "--ee-link", "tool", "--metric",
+                                   metric, "--q", "0.3,0.5", "--surface", path).stdout
+                    err = float(re.search(r"isometry check: max \|I - g\|/\|g\| = (\S+)",
+                                          out).group(1))
+                    self.assertLess(err, 1e-9)
+                    root = self.load(path)
+                    self.assertEqual(len(self.count(root, "data-marker", "q")), 1)
+            self.assertIn("g singular at θ2 = -1.69612 1.69612", out)
 
     def test_refusals(self):
         r = self.cli("shoot", "--example", "c", "--plot-surface", "/tmp/never-written.svg",

@@ -227,6 +227,35 @@ TEST(SurfaceEmbedding, SteepMeridianNeedsAPartialAngle) {
   EXPECT_EQ(stats.theta1_lines, 13);  // both edges of the partial sheet
 }
 
+// |d√g11/dσ| = |sin θ2| touches 1 at ±π/2 with k = 1: z' = |cos θ2| has kinks there. The
+// adaptive panels stop splitting within their budget and the embedding stays an isometry.
+TEST(SurfaceEmbedding, KinkedMeridianStaysWithinThePanelBudget) {
+  const MetricSampler touching = [](double q2, MetricAt* out, std::string*) {
+    const double a = 2 + std::cos(q2);
+    *out = {a * a, 0.0, 1.0, -2 * a * std::sin(q2), 0.0, 0.0};
+    return true;
+  };
+  const SurfaceEmbedding s = Build(touching);
+  EXPECT_TRUE(s.full_turn());
+  EXPECT_NEAR(s.max_slope(), 1.0, 1e-9);
+  for (const auto& [q1, q2] : RandomPoints(s, 40, 5)) {
+    const std::array<double, 3> efg = FundamentalForm(s, q1, q2);
+    const double a = 2 + std::cos(q2);
+    EXPECT_NEAR(efg[0], a * a, 1e-9);
+    EXPECT_NEAR(efg[1], 0.0, 1e-9);
+    // Next to a kink the difference stencil itself straddles it: looser there.
+    const double tol = std::abs(std::abs(q2) - kPi / 2) < 0.03 ? 1e-4 : 1e-9;
+    EXPECT_NEAR(efg[2], 1.0, tol) << q2;
+  }
+  // The meridian is the circle of radius 1 around (2, 0): z = sin θ2 up to a constant.
+  MeridianPoint m0, m;
+  ASSERT_TRUE(s.Meridian(0.0, &m0));
+  for (double q2 : {-1.2, 0.4, 1.5}) {
+    ASSERT_TRUE(s.Meridian(q2, &m));
+    EXPECT_NEAR(m.z - m0.z, std::sin(q2), 1e-9);
+  }
+}
+
 TEST(SurfaceEmbedding, BadMetricsAreRefused) {
   SurfaceEmbedding s;
   std::string error;
