@@ -360,9 +360,10 @@ std::string Renderer::Render() {
       << (surface_.full_turn() ? "true" : "false") << "\" data-sheets=\""
       << surface_.sheets().size()
       << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
-  svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg << "<text x=\"" << kWidth / 2 << "\" y=\"30\" text-anchor=\"middle\" font-size=\"18\">"
-      << Escape(figure_.title) << "</text>\n";
+  svg << "<rect data-background=\"1\" width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  svg << "<text data-title=\"1\" x=\"" << kWidth / 2
+      << "\" y=\"30\" text-anchor=\"middle\" font-size=\"18\">" << Escape(figure_.title)
+      << "</text>\n";
 
   static const int kSheetColors[][3] = {{90, 140, 200}, {230, 160, 80}, {110, 180, 120}};
   svg << "<g class=\"surface\">\n";

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -418,14 +419,19 @@ TEST(ServerSurface, MatchesTheClosedForms) {
   ExpectIsometry(s, kinetic);
 }
 
-// A service whose metric depends on θ1 by `tilt` (no real arm's does): the surface is refused.
+// A service whose metric depends on θ1 by `tilt` (no real arm's does), or (steep) has
+// |d√g11/dσ| > 1 (no real arm's has either): the 2R's kinetic metric otherwise.
 class TiltedMetricService final : public v1::GeodesicService::Service {
  public:
-  explicit TiltedMetricService(double tilt) : tilt_(tilt) {}
+  explicit TiltedMetricService(double tilt, bool steep = false) : tilt_(tilt), steep_(steep) {}
   grpc::Status EvaluateMetric(grpc::ServerContext*, const v1::EvaluateMetricRequest* request,
                               v1::EvaluateMetricResponse* response) override {
     const double q1 = request->q(0), q2 = request->q(1);
     MetricAt m = Planar2R{}.At(q2);
+    if (steep_) {
+      const double a = 2 + std::cos(q2);
+      m = {a * a, 0.0, 0.1, -2 * a * std::sin(q2), 0.0, 0.0};
+    }
     m.g22 += tilt_ * std::sin(q1);
     auto fill = [](v1::Matrix* out, double a, double b, double c) {
       out->set_rows(2);
@@ -446,27 +452,41 @@ class TiltedMetricService final : public v1::GeodesicService::Service {
 
  private:
   double tilt_;
+  bool steep_;
 };
 
-TEST(ServerSurface, RefusesAMetricThatDependsOnThetaOne) {
-  for (double tilt : {0.0, 1e-3}) {
-    TiltedMetricService service(tilt);
+// The fake on a loopback port with a stub to it.
+struct FakeServer {
+  TiltedMetricService service;
+  std::unique_ptr<grpc::Server> server;
+  std::unique_ptr<v1::GeodesicService::Stub> stub;
+  FakeServer(double tilt, bool steep) : service(tilt, steep) {
     int port = 0;
     grpc::ServerBuilder builder;
     builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
     builder.RegisterService(&service);
-    std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
-    ASSERT_TRUE(server);
-    auto stub = v1::GeodesicService::NewStub(grpc::CreateChannel(
-        "127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
-    const ContextPreparer prepare = [](grpc::ClientContext* context) {
-      context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
-    };
+    server = builder.BuildAndStart();
+    stub = v1::GeodesicService::NewStub(grpc::CreateChannel("127.0.0.1:" + std::to_string(port),
+                                                            grpc::InsecureChannelCredentials()));
+  }
+  ~FakeServer() {
+    if (server) server->Shutdown();
+  }
+};
+
+void Prepare(grpc::ClientContext* context) {
+  context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+}
+
+TEST(ServerSurface, RefusesAMetricThatDependsOnThetaOne) {
+  for (double tilt : {0.0, 1e-3}) {
+    FakeServer fake(tilt, false);
+    ASSERT_TRUE(fake.server);
     SurfaceEmbedding s;
     ServerSurfaceInfo info;
     std::string error;
     const bool built =
-        BuildServerSurface(*stub, prepare, v1::Robot(), v1::Metric(), &s, &info, &error);
+        BuildServerSurface(*fake.stub, Prepare, v1::Robot(), v1::Metric(), &s, &info, &error);
     if (tilt == 0.0) {
       EXPECT_TRUE(built) << error;  // the fake itself is a valid metric of θ2
       ExpectIsometry(s, Planar2R{});
@@ -474,7 +494,33 @@ TEST(ServerSurface, RefusesAMetricThatDependsOnThetaOne) {
       EXPECT_FALSE(built);
       EXPECT_NE(error.find("the metric depends on θ1"), std::string::npos) << error;
     }
-    server->Shutdown();
+  }
+}
+
+// The CLI's path says "Partial angle" on stdout (table format) or stderr, and in the figure.
+TEST(ServerSurface, PartialAngleIsAnnounced) {
+  FakeServer fake(0.0, true);
+  ASSERT_TRUE(fake.server);
+  const std::string path = ::testing::TempDir() + "/steep_surface.svg";
+  for (bool summary : {true, false}) {
+    std::ostringstream out, err;
+    SurfaceFigure figure;
+    figure.title = "steep";
+    EXPECT_EQ(WriteSurfaceFigure(*fake.stub, Prepare, v1::Robot(), v1::Metric(), figure, path,
+                                 summary, out, err),
+              0)
+        << err.str();
+    const std::string& where = summary ? out.str() : err.str();
+    EXPECT_NE(where.find("note: Partial angle: |d√g11/dσ| reaches 3.162 > 1"), std::string::npos)
+        << where;
+    if (summary) {
+      EXPECT_NE(out.str().find("partial angle, 1 sheet(s)"), std::string::npos);
+      EXPECT_NE(out.str().find("isometry check"), std::string::npos);
+    }
+    std::ifstream in(path);
+    std::string svg, line;
+    while (std::getline(in, line)) svg += line + '\n';
+    EXPECT_NE(svg.find("data-note=\"partial-angle\""), std::string::npos);
   }
 }
 
