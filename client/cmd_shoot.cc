@@ -12,6 +12,7 @@
 #include "output_format.h"
 #include "proto_output.h"
 #include "rpc_error.h"
+#include "surface_flags.h"
 #include "svg_animate.h"
 #include "svg_plot.h"
 #include "time_law_flags.h"
@@ -31,7 +32,7 @@ struct ShootFlags {
   long max_steps = 1'000'000;
   int batch_size = 0;
   int rows = 11;
-  std::string plot, animate;
+  std::string plot, animate, plot_surface;
   bool print_request = false;
   TimeOptimalFlags time_optimal;
   BaselineFlag baseline;
@@ -164,6 +165,11 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
                                f.connection.format == OutputFormat::kTable, std::cout, std::cerr)) {
     result.exit_code = kExitOutputError;
   }
+  if (!f.plot_surface.empty() && !trajectory.points.empty()) {
+    const int code = PlotSurface(f.connection, stub, request.robot(), request.metric(), trajectory,
+                                 {}, "Riemannian surface (Fig. 5): " + query, f.plot_surface);
+    if (code != kExitOk) result.exit_code = code;
+  }
   return result;
 }
 
@@ -256,6 +262,7 @@ void AddShootCommand(CLI::App* parent, CommandAction* run) {
                   "the metric speed");
   app->add_option("--animate", flags->animate, kAnimateFlagHelp);
   AddBaselineFlag(app, &flags->baseline);
+  AddSurfaceOption(app, "--plot-surface", true, &flags->plot_surface);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunShoot(*flags); }; });

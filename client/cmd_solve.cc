@@ -12,6 +12,7 @@
 #include "output_format.h"
 #include "proto_output.h"
 #include "rpc_error.h"
+#include "surface_flags.h"
 #include "svg_animate.h"
 #include "svg_plot.h"
 #include "time_law_flags.h"
@@ -36,7 +37,7 @@ struct SolveFlags {
   TimeOptimalFlags time_optimal;
   int batch_size = 0;
   int rows = 11;
-  std::string plot, animate;
+  std::string plot, animate, plot_surface;
   bool print_request = false;
   std::string progress = "auto";
   std::string method = "auto";
@@ -200,6 +201,11 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
       !WriteAnimationAndReport(trajectory, "Two-point geodesic: " + query, f.animate,
                                f.connection.format == OutputFormat::kTable, std::cout, std::cerr)) {
     result.exit_code = kExitOutputError;
+  }
+  if (!f.plot_surface.empty() && !trajectory.points.empty()) {
+    const int code = PlotSurface(f.connection, stub, request.robot(), request.metric(), trajectory,
+                                 {}, "Riemannian surface (Fig. 5): " + query, f.plot_surface);
+    if (code != kExitOk) result.exit_code = code;
   }
   return result;
 }
@@ -387,6 +393,7 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
                   "3b) and the metric speed");
   app->add_option("--animate", flags->animate, kAnimateFlagHelp);
   AddBaselineFlag(app, &flags->baseline);
+  AddSurfaceOption(app, "--plot-surface", true, &flags->plot_surface);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunSolve(*flags); }; });

@@ -10,41 +10,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "svg_util.h"
+
 namespace geodesic::cli {
 namespace {
 
 constexpr const char* kArmColor = "#3a3a3a";
 
 }  // namespace
-
-std::string XmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-std::string Px(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.2f", v);
-  return buf;
-}
 
 std::string ArmStyle(double opacity) {
   char buf[32];
@@ -451,21 +424,6 @@ int ExpectedCurveCount(const Trajectory& trajectory) {
              (1 + (trajectory.baseline_ee.empty() ? 0 : 1) + (trajectory.pinv_ee.empty() ? 0 : 1));
   }
   return count + TimeLawCurveCount(trajectory);
-}
-
-bool WriteTextFile(const std::string& path, const std::string& text, std::string* error) {
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) {
-    *error = "cannot write " + path + ": " + std::strerror(errno);
-    return false;
-  }
-  file << text;
-  file.close();
-  if (!file) {
-    *error = "cannot write " + path + ": " + std::strerror(errno);
-    return false;
-  }
-  return true;
 }
 
 bool WriteTrajectorySvg(const Trajectory& trajectory, const std::string& title,

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "svg_util.h"  // XmlEscape, Px, WriteTextFile
 #include "trajectory_data.h"
 
 namespace geodesic::cli {
@@ -68,9 +69,6 @@ PanelFrame RenderPanel(const PlotPanel& panel, double ox, double oy, double widt
 std::string SvgDocumentStart(int width, int height, const std::string& title,
                              const std::string& figure, const std::string& root_attributes = "");
 
-/// A coordinate with two decimals ("12.34"); XML-escaped text.
-std::string Px(double v);
-std::string XmlEscape(const std::string& s);
 /// The attributes that draw an arm's stick figure (stroke, width, joint markers), for
 /// <polyline class="arm" ...>.
 std::string ArmStyle(double opacity);
@@ -95,10 +93,6 @@ inline constexpr int kArmPoses = 8;
 /// data-pose = pose, no legend entry.
 PlotSeries ArmPoseSeries(const TrajectoryPoint& point, const EndEffectorView& view, int pose,
                          double opacity);
-
-/// Writes text to path. On failure returns false and sets *error ("cannot write plot.svg: No such
-/// file or directory").
-bool WriteTextFile(const std::string& path, const std::string& text, std::string* error);
 
 /// Renders panels on a grid of `columns` columns, each panel_width × panel_height pixels, under
 /// a figure title. Non-finite points split a curve rather than corrupt it.

@@ -20,7 +20,7 @@ if(NOT TARGET geodesic_cli OR NOT TARGET geodesic_server)
 endif()
 set(_py /usr/bin/python3)
 foreach(suite Formats CaseACsv Json Svg RealArms TimeOptimal ExitCodes PaperExamples Progress
-              LoadBalancing TlsAndToken Batch PinvBaselines)
+              LoadBalancing TlsAndToken Batch PinvBaselines Surface)
   add_test(NAME client.${suite}
            COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/cli_e2e_test.py $<TARGET_FILE:geodesic_cli>
                    $<TARGET_FILE:geodesic_server> ${suite})
@@ -41,3 +41,11 @@ add_test(NAME client.figures_in_chromium
                  $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
 set_tests_properties(client.figures_in_chromium PROPERTIES TIMEOUT 600 LABELS client
                      SKIP_RETURN_CODE 77)
+# The Riemannian surface (Fig. 5): the embedding on closed-form metrics and fed by an in-process
+# server.
+add_executable(client_test_surface_embedding test_surface_embedding.cc)
+target_include_directories(client_test_surface_embedding PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_link_libraries(client_test_surface_embedding PRIVATE geodesic_cli_rpc geodesic_server_lib
+                      geodesic_warnings GTest::gtest GTest::gtest_main)
+gtest_discover_tests(client_test_surface_embedding TEST_PREFIX "client." DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 120 LABELS client)

@@ -4,6 +4,10 @@ from google.protobuf import descriptor as _descriptor
 from google.protobuf import message as _message
 from typing import ClassVar as _ClassVar, Iterable as _Iterable, Mapping as _Mapping, Optional as _Optional, Union as _Union
 
+BASELINE_KIND_ALL: BaselineKind
+BASELINE_KIND_JOINT: BaselineKind
+BASELINE_KIND_PINV: BaselineKind
+BASELINE_KIND_UNSPECIFIED: BaselineKind
 CONSTRAINT_KIND_ACCELERATION: ConstraintKind
 CONSTRAINT_KIND_JERK: ConstraintKind
 CONSTRAINT_KIND_NONE: ConstraintKind
@@ -18,6 +22,12 @@ METRIC_KIND_COMBINED: MetricKind
 METRIC_KIND_KINETIC: MetricKind
 METRIC_KIND_POSE: MetricKind
 METRIC_KIND_UNSPECIFIED: MetricKind
+PINV_BASELINE_OUTCOME_COMPLETED: PinvBaselineOutcome
+PINV_BASELINE_OUTCOME_NUMERICAL_FAILURE: PinvBaselineOutcome
+PINV_BASELINE_OUTCOME_SINGULAR: PinvBaselineOutcome
+PINV_BASELINE_OUTCOME_STEP_LIMIT: PinvBaselineOutcome
+PINV_BASELINE_OUTCOME_STOPPED: PinvBaselineOutcome
+PINV_BASELINE_OUTCOME_UNSPECIFIED: PinvBaselineOutcome
 SHOOT_OUTCOME_CANCELLED: ShootOutcome
 SHOOT_OUTCOME_COMPLETED: ShootOutcome
 SHOOT_OUTCOME_DEADLINE_EXCEEDED: ShootOutcome
@@ -296,6 +306,44 @@ class Metric(_message.Message):
     rho: float
     def __init__(self, kind: _Optional[_Union[MetricKind, str]] = ..., c: _Optional[float] = ..., d: _Optional[float] = ..., rho: _Optional[float] = ..., armature: _Optional[_Iterable[float]] = ...) -> None: ...
 
+class PhasePlane(_message.Message):
+    __slots__ = ["controllable_limit", "grid_s", "s", "sdot", "velocity_limit"]
+    CONTROLLABLE_LIMIT_FIELD_NUMBER: _ClassVar[int]
+    GRID_S_FIELD_NUMBER: _ClassVar[int]
+    SDOT_FIELD_NUMBER: _ClassVar[int]
+    S_FIELD_NUMBER: _ClassVar[int]
+    VELOCITY_LIMIT_FIELD_NUMBER: _ClassVar[int]
+    controllable_limit: _containers.RepeatedScalarFieldContainer[float]
+    grid_s: _containers.RepeatedScalarFieldContainer[float]
+    s: _containers.RepeatedScalarFieldContainer[float]
+    sdot: _containers.RepeatedScalarFieldContainer[float]
+    velocity_limit: _containers.RepeatedScalarFieldContainer[float]
+    def __init__(self, s: _Optional[_Iterable[float]] = ..., sdot: _Optional[_Iterable[float]] = ..., grid_s: _Optional[_Iterable[float]] = ..., velocity_limit: _Optional[_Iterable[float]] = ..., controllable_limit: _Optional[_Iterable[float]] = ...) -> None: ...
+
+class PinvBaseline(_message.Message):
+    __slots__ = ["ee_path", "end_distance", "energy", "length", "max_line_error", "message", "outcome", "path", "s_reached", "steps"]
+    EE_PATH_FIELD_NUMBER: _ClassVar[int]
+    END_DISTANCE_FIELD_NUMBER: _ClassVar[int]
+    ENERGY_FIELD_NUMBER: _ClassVar[int]
+    LENGTH_FIELD_NUMBER: _ClassVar[int]
+    MAX_LINE_ERROR_FIELD_NUMBER: _ClassVar[int]
+    MESSAGE_FIELD_NUMBER: _ClassVar[int]
+    OUTCOME_FIELD_NUMBER: _ClassVar[int]
+    PATH_FIELD_NUMBER: _ClassVar[int]
+    STEPS_FIELD_NUMBER: _ClassVar[int]
+    S_REACHED_FIELD_NUMBER: _ClassVar[int]
+    ee_path: _containers.RepeatedCompositeFieldContainer[Point3]
+    end_distance: float
+    energy: float
+    length: float
+    max_line_error: float
+    message: str
+    outcome: PinvBaselineOutcome
+    path: _containers.RepeatedCompositeFieldContainer[Configuration]
+    s_reached: float
+    steps: int
+    def __init__(self, outcome: _Optional[_Union[PinvBaselineOutcome, str]] = ..., message: _Optional[str] = ..., s_reached: _Optional[float] = ..., length: _Optional[float] = ..., energy: _Optional[float] = ..., end_distance: _Optional[float] = ..., max_line_error: _Optional[float] = ..., path: _Optional[_Iterable[_Union[Configuration, _Mapping]]] = ..., ee_path: _Optional[_Iterable[_Union[Point3, _Mapping]]] = ..., steps: _Optional[int] = ...) -> None: ...
+
 class PlanarChain(_message.Message):
     __slots__ = ["limits", "link_lengths", "tip_masses"]
     LIMITS_FIELD_NUMBER: _ClassVar[int]
@@ -355,20 +403,22 @@ class RobotInfo(_message.Message):
     def __init__(self, name: _Optional[str] = ..., description: _Optional[str] = ..., dof: _Optional[int] = ..., planar: _Optional[_Union[PlanarChain, _Mapping]] = ..., chain: _Optional[_Union[ChainInfo, _Mapping]] = ...) -> None: ...
 
 class Sample(_message.Message):
-    __slots__ = ["ee", "q", "qd", "qdd", "speed_sq", "t"]
+    __slots__ = ["chain_points", "ee", "q", "qd", "qdd", "speed_sq", "t"]
+    CHAIN_POINTS_FIELD_NUMBER: _ClassVar[int]
     EE_FIELD_NUMBER: _ClassVar[int]
     QDD_FIELD_NUMBER: _ClassVar[int]
     QD_FIELD_NUMBER: _ClassVar[int]
     Q_FIELD_NUMBER: _ClassVar[int]
     SPEED_SQ_FIELD_NUMBER: _ClassVar[int]
     T_FIELD_NUMBER: _ClassVar[int]
+    chain_points: _containers.RepeatedCompositeFieldContainer[Point3]
     ee: Point3
     q: _containers.RepeatedScalarFieldContainer[float]
     qd: _containers.RepeatedScalarFieldContainer[float]
     qdd: _containers.RepeatedScalarFieldContainer[float]
     speed_sq: float
     t: float
-    def __init__(self, t: _Optional[float] = ..., q: _Optional[_Iterable[float]] = ..., qd: _Optional[_Iterable[float]] = ..., qdd: _Optional[_Iterable[float]] = ..., ee: _Optional[_Union[Point3, _Mapping]] = ..., speed_sq: _Optional[float] = ...) -> None: ...
+    def __init__(self, t: _Optional[float] = ..., q: _Optional[_Iterable[float]] = ..., qd: _Optional[_Iterable[float]] = ..., qdd: _Optional[_Iterable[float]] = ..., ee: _Optional[_Union[Point3, _Mapping]] = ..., speed_sq: _Optional[float] = ..., chain_points: _Optional[_Iterable[_Union[Point3, _Mapping]]] = ...) -> None: ...
 
 class SampleBatch(_message.Message):
     __slots__ = ["first_index", "samples"]
@@ -379,12 +429,14 @@ class SampleBatch(_message.Message):
     def __init__(self, first_index: _Optional[int] = ..., samples: _Optional[_Iterable[_Union[Sample, _Mapping]]] = ...) -> None: ...
 
 class Sampling(_message.Message):
-    __slots__ = ["count", "step"]
+    __slots__ = ["count", "include_chain_points", "step"]
     COUNT_FIELD_NUMBER: _ClassVar[int]
+    INCLUDE_CHAIN_POINTS_FIELD_NUMBER: _ClassVar[int]
     STEP_FIELD_NUMBER: _ClassVar[int]
     count: int
+    include_chain_points: bool
     step: float
-    def __init__(self, count: _Optional[int] = ..., step: _Optional[float] = ...) -> None: ...
+    def __init__(self, count: _Optional[int] = ..., step: _Optional[float] = ..., include_chain_points: bool = ...) -> None: ...
 
 class SearchReport(_message.Message):
     __slots__ = ["bound_factor", "geodesics", "geodesics_found", "images_excluded", "images_searched", "missed_lower_bound", "mode", "note", "polished", "seed", "starts"]
@@ -413,8 +465,9 @@ class SearchReport(_message.Message):
     def __init__(self, mode: _Optional[_Union[TwoPointSearch, str]] = ..., seed: _Optional[int] = ..., starts: _Optional[int] = ..., polished: _Optional[int] = ..., images_searched: _Optional[int] = ..., images_excluded: _Optional[int] = ..., geodesics: _Optional[_Iterable[_Union[FoundGeodesic, _Mapping]]] = ..., geodesics_found: _Optional[int] = ..., missed_lower_bound: _Optional[float] = ..., bound_factor: _Optional[float] = ..., note: _Optional[str] = ...) -> None: ...
 
 class ShootRequest(_message.Message):
-    __slots__ = ["atol", "batch_size", "include_baseline", "max_steps", "metric", "min_rcond", "q0", "qd0", "robot", "rtol", "sampling", "t_final", "time_scaling"]
+    __slots__ = ["atol", "baseline_kind", "batch_size", "include_baseline", "max_steps", "metric", "min_rcond", "q0", "qd0", "robot", "rtol", "sampling", "t_final", "time_scaling"]
     ATOL_FIELD_NUMBER: _ClassVar[int]
+    BASELINE_KIND_FIELD_NUMBER: _ClassVar[int]
     BATCH_SIZE_FIELD_NUMBER: _ClassVar[int]
     INCLUDE_BASELINE_FIELD_NUMBER: _ClassVar[int]
     MAX_STEPS_FIELD_NUMBER: _ClassVar[int]
@@ -428,6 +481,7 @@ class ShootRequest(_message.Message):
     TIME_SCALING_FIELD_NUMBER: _ClassVar[int]
     T_FINAL_FIELD_NUMBER: _ClassVar[int]
     atol: float
+    baseline_kind: BaselineKind
     batch_size: int
     include_baseline: bool
     max_steps: int
@@ -440,7 +494,7 @@ class ShootRequest(_message.Message):
     sampling: Sampling
     t_final: float
     time_scaling: TimeScaling
-    def __init__(self, robot: _Optional[_Union[Robot, _Mapping]] = ..., metric: _Optional[_Union[Metric, _Mapping]] = ..., q0: _Optional[_Iterable[float]] = ..., qd0: _Optional[_Iterable[float]] = ..., t_final: _Optional[float] = ..., sampling: _Optional[_Union[Sampling, _Mapping]] = ..., rtol: _Optional[float] = ..., atol: _Optional[float] = ..., max_steps: _Optional[int] = ..., min_rcond: _Optional[float] = ..., batch_size: _Optional[int] = ..., include_baseline: bool = ..., time_scaling: _Optional[_Union[TimeScaling, _Mapping]] = ...) -> None: ...
+    def __init__(self, robot: _Optional[_Union[Robot, _Mapping]] = ..., metric: _Optional[_Union[Metric, _Mapping]] = ..., q0: _Optional[_Iterable[float]] = ..., qd0: _Optional[_Iterable[float]] = ..., t_final: _Optional[float] = ..., sampling: _Optional[_Union[Sampling, _Mapping]] = ..., rtol: _Optional[float] = ..., atol: _Optional[float] = ..., max_steps: _Optional[int] = ..., min_rcond: _Optional[float] = ..., batch_size: _Optional[int] = ..., include_baseline: bool = ..., time_scaling: _Optional[_Union[TimeScaling, _Mapping]] = ..., baseline_kind: _Optional[_Union[BaselineKind, str]] = ...) -> None: ...
 
 class ShootResponse(_message.Message):
     __slots__ = ["samples", "summary"]
@@ -451,12 +505,13 @@ class ShootResponse(_message.Message):
     def __init__(self, samples: _Optional[_Union[SampleBatch, _Mapping]] = ..., summary: _Optional[_Union[ShootSummary, _Mapping]] = ...) -> None: ...
 
 class ShootSummary(_message.Message):
-    __slots__ = ["baseline", "chain", "message", "metric_evaluations", "outcome", "rejected_steps", "sample_count", "server_seconds", "solve_seconds", "steps", "t_reached", "time_law"]
+    __slots__ = ["baseline", "chain", "message", "metric_evaluations", "outcome", "pinv_baseline", "rejected_steps", "sample_count", "server_seconds", "solve_seconds", "steps", "t_reached", "time_law"]
     BASELINE_FIELD_NUMBER: _ClassVar[int]
     CHAIN_FIELD_NUMBER: _ClassVar[int]
     MESSAGE_FIELD_NUMBER: _ClassVar[int]
     METRIC_EVALUATIONS_FIELD_NUMBER: _ClassVar[int]
     OUTCOME_FIELD_NUMBER: _ClassVar[int]
+    PINV_BASELINE_FIELD_NUMBER: _ClassVar[int]
     REJECTED_STEPS_FIELD_NUMBER: _ClassVar[int]
     SAMPLE_COUNT_FIELD_NUMBER: _ClassVar[int]
     SERVER_SECONDS_FIELD_NUMBER: _ClassVar[int]
@@ -469,6 +524,7 @@ class ShootSummary(_message.Message):
     message: str
     metric_evaluations: int
     outcome: ShootOutcome
+    pinv_baseline: PinvBaseline
     rejected_steps: int
     sample_count: int
     server_seconds: float
@@ -476,7 +532,7 @@ class ShootSummary(_message.Message):
     steps: int
     t_reached: float
     time_law: TimeLaw
-    def __init__(self, outcome: _Optional[_Union[ShootOutcome, str]] = ..., message: _Optional[str] = ..., t_reached: _Optional[float] = ..., sample_count: _Optional[int] = ..., steps: _Optional[int] = ..., rejected_steps: _Optional[int] = ..., metric_evaluations: _Optional[int] = ..., solve_seconds: _Optional[float] = ..., server_seconds: _Optional[float] = ..., baseline: _Optional[_Union[Baseline, _Mapping]] = ..., chain: _Optional[_Union[ChainInfo, _Mapping]] = ..., time_law: _Optional[_Union[TimeLaw, _Mapping]] = ...) -> None: ...
+    def __init__(self, outcome: _Optional[_Union[ShootOutcome, str]] = ..., message: _Optional[str] = ..., t_reached: _Optional[float] = ..., sample_count: _Optional[int] = ..., steps: _Optional[int] = ..., rejected_steps: _Optional[int] = ..., metric_evaluations: _Optional[int] = ..., solve_seconds: _Optional[float] = ..., server_seconds: _Optional[float] = ..., baseline: _Optional[_Union[Baseline, _Mapping]] = ..., chain: _Optional[_Union[ChainInfo, _Mapping]] = ..., time_law: _Optional[_Union[TimeLaw, _Mapping]] = ..., pinv_baseline: _Optional[_Union[PinvBaseline, _Mapping]] = ...) -> None: ...
 
 class SolveTwoPointBatchRequest(_message.Message):
     __slots__ = ["batch_size", "configurations", "first_item", "item_count", "knn", "limits", "metric", "nodes", "options", "pairs", "robot", "sampling", "time_scaling"]
@@ -517,7 +573,8 @@ class SolveTwoPointBatchResponse(_message.Message):
     def __init__(self, items: _Optional[_Union[BatchItems, _Mapping]] = ..., summary: _Optional[_Union[BatchSummary, _Mapping]] = ...) -> None: ...
 
 class SolveTwoPointRequest(_message.Message):
-    __slots__ = ["batch_size", "initial_guess", "limits", "metric", "nodes", "options", "q0", "q1", "report_progress", "robot", "sampling", "time_scaling", "vias"]
+    __slots__ = ["baseline_kind", "batch_size", "initial_guess", "limits", "metric", "nodes", "options", "q0", "q1", "report_progress", "robot", "sampling", "time_scaling", "vias"]
+    BASELINE_KIND_FIELD_NUMBER: _ClassVar[int]
     BATCH_SIZE_FIELD_NUMBER: _ClassVar[int]
     INITIAL_GUESS_FIELD_NUMBER: _ClassVar[int]
     LIMITS_FIELD_NUMBER: _ClassVar[int]
@@ -531,6 +588,7 @@ class SolveTwoPointRequest(_message.Message):
     SAMPLING_FIELD_NUMBER: _ClassVar[int]
     TIME_SCALING_FIELD_NUMBER: _ClassVar[int]
     VIAS_FIELD_NUMBER: _ClassVar[int]
+    baseline_kind: BaselineKind
     batch_size: int
     initial_guess: _containers.RepeatedCompositeFieldContainer[Configuration]
     limits: JointLimits
@@ -544,7 +602,7 @@ class SolveTwoPointRequest(_message.Message):
     sampling: Sampling
     time_scaling: TimeScaling
     vias: _containers.RepeatedCompositeFieldContainer[ViaPoint]
-    def __init__(self, robot: _Optional[_Union[Robot, _Mapping]] = ..., metric: _Optional[_Union[Metric, _Mapping]] = ..., q0: _Optional[_Iterable[float]] = ..., q1: _Optional[_Iterable[float]] = ..., nodes: _Optional[int] = ..., limits: _Optional[_Union[JointLimits, _Mapping]] = ..., vias: _Optional[_Iterable[_Union[ViaPoint, _Mapping]]] = ..., initial_guess: _Optional[_Iterable[_Union[Configuration, _Mapping]]] = ..., options: _Optional[_Union[TwoPointSolverOptions, _Mapping]] = ..., sampling: _Optional[_Union[Sampling, _Mapping]] = ..., time_scaling: _Optional[_Union[TimeScaling, _Mapping]] = ..., report_progress: bool = ..., batch_size: _Optional[int] = ...) -> None: ...
+    def __init__(self, robot: _Optional[_Union[Robot, _Mapping]] = ..., metric: _Optional[_Union[Metric, _Mapping]] = ..., q0: _Optional[_Iterable[float]] = ..., q1: _Optional[_Iterable[float]] = ..., nodes: _Optional[int] = ..., limits: _Optional[_Union[JointLimits, _Mapping]] = ..., vias: _Optional[_Iterable[_Union[ViaPoint, _Mapping]]] = ..., initial_guess: _Optional[_Iterable[_Union[Configuration, _Mapping]]] = ..., options: _Optional[_Union[TwoPointSolverOptions, _Mapping]] = ..., sampling: _Optional[_Union[Sampling, _Mapping]] = ..., time_scaling: _Optional[_Union[TimeScaling, _Mapping]] = ..., report_progress: bool = ..., batch_size: _Optional[int] = ..., baseline_kind: _Optional[_Union[BaselineKind, str]] = ...) -> None: ...
 
 class SolveTwoPointResponse(_message.Message):
     __slots__ = ["progress", "samples", "summary"]
@@ -557,7 +615,7 @@ class SolveTwoPointResponse(_message.Message):
     def __init__(self, progress: _Optional[_Union[Progress, _Mapping]] = ..., samples: _Optional[_Union[SampleBatch, _Mapping]] = ..., summary: _Optional[_Union[TwoPointSummary, _Mapping]] = ...) -> None: ...
 
 class TimeLaw(_message.Message):
-    __slots__ = ["active", "duration", "grid_intervals", "jerk_slowdown", "law", "max_acceleration", "max_jerk", "max_velocity", "message", "optimal_duration", "outcome", "peak_acceleration_joint", "peak_acceleration_ratio", "peak_jerk_joint", "peak_jerk_ratio", "peak_velocity_joint", "peak_velocity_ratio"]
+    __slots__ = ["active", "duration", "grid_intervals", "jerk_slowdown", "law", "max_acceleration", "max_jerk", "max_velocity", "message", "optimal_duration", "outcome", "peak_acceleration_joint", "peak_acceleration_ratio", "peak_jerk_joint", "peak_jerk_ratio", "peak_velocity_joint", "peak_velocity_ratio", "phase_plane"]
     ACTIVE_FIELD_NUMBER: _ClassVar[int]
     DURATION_FIELD_NUMBER: _ClassVar[int]
     GRID_INTERVALS_FIELD_NUMBER: _ClassVar[int]
@@ -575,6 +633,7 @@ class TimeLaw(_message.Message):
     PEAK_JERK_RATIO_FIELD_NUMBER: _ClassVar[int]
     PEAK_VELOCITY_JOINT_FIELD_NUMBER: _ClassVar[int]
     PEAK_VELOCITY_RATIO_FIELD_NUMBER: _ClassVar[int]
+    PHASE_PLANE_FIELD_NUMBER: _ClassVar[int]
     active: _containers.RepeatedCompositeFieldContainer[ActiveConstraint]
     duration: float
     grid_intervals: int
@@ -592,23 +651,26 @@ class TimeLaw(_message.Message):
     peak_jerk_ratio: float
     peak_velocity_joint: int
     peak_velocity_ratio: float
-    def __init__(self, law: _Optional[str] = ..., outcome: _Optional[_Union[TimeLawOutcome, str]] = ..., message: _Optional[str] = ..., duration: _Optional[float] = ..., optimal_duration: _Optional[float] = ..., jerk_slowdown: _Optional[float] = ..., peak_velocity_ratio: _Optional[float] = ..., peak_acceleration_ratio: _Optional[float] = ..., peak_jerk_ratio: _Optional[float] = ..., peak_velocity_joint: _Optional[int] = ..., peak_acceleration_joint: _Optional[int] = ..., peak_jerk_joint: _Optional[int] = ..., active: _Optional[_Iterable[_Union[ActiveConstraint, _Mapping]]] = ..., grid_intervals: _Optional[int] = ..., max_velocity: _Optional[_Iterable[float]] = ..., max_acceleration: _Optional[_Iterable[float]] = ..., max_jerk: _Optional[_Iterable[float]] = ...) -> None: ...
+    phase_plane: PhasePlane
+    def __init__(self, law: _Optional[str] = ..., outcome: _Optional[_Union[TimeLawOutcome, str]] = ..., message: _Optional[str] = ..., duration: _Optional[float] = ..., optimal_duration: _Optional[float] = ..., jerk_slowdown: _Optional[float] = ..., peak_velocity_ratio: _Optional[float] = ..., peak_acceleration_ratio: _Optional[float] = ..., peak_jerk_ratio: _Optional[float] = ..., peak_velocity_joint: _Optional[int] = ..., peak_acceleration_joint: _Optional[int] = ..., peak_jerk_joint: _Optional[int] = ..., active: _Optional[_Iterable[_Union[ActiveConstraint, _Mapping]]] = ..., grid_intervals: _Optional[int] = ..., max_velocity: _Optional[_Iterable[float]] = ..., max_acceleration: _Optional[_Iterable[float]] = ..., max_jerk: _Optional[_Iterable[float]] = ..., phase_plane: _Optional[_Union[PhasePlane, _Mapping]] = ...) -> None: ...
 
 class TimeOptimal(_message.Message):
-    __slots__ = ["end_path_speed", "grid_intervals", "max_acceleration", "max_jerk", "max_velocity", "start_path_speed"]
+    __slots__ = ["end_path_speed", "grid_intervals", "include_phase_plane", "max_acceleration", "max_jerk", "max_velocity", "start_path_speed"]
     END_PATH_SPEED_FIELD_NUMBER: _ClassVar[int]
     GRID_INTERVALS_FIELD_NUMBER: _ClassVar[int]
+    INCLUDE_PHASE_PLANE_FIELD_NUMBER: _ClassVar[int]
     MAX_ACCELERATION_FIELD_NUMBER: _ClassVar[int]
     MAX_JERK_FIELD_NUMBER: _ClassVar[int]
     MAX_VELOCITY_FIELD_NUMBER: _ClassVar[int]
     START_PATH_SPEED_FIELD_NUMBER: _ClassVar[int]
     end_path_speed: float
     grid_intervals: int
+    include_phase_plane: bool
     max_acceleration: _containers.RepeatedScalarFieldContainer[float]
     max_jerk: _containers.RepeatedScalarFieldContainer[float]
     max_velocity: _containers.RepeatedScalarFieldContainer[float]
     start_path_speed: float
-    def __init__(self, max_velocity: _Optional[_Iterable[float]] = ..., max_acceleration: _Optional[_Iterable[float]] = ..., max_jerk: _Optional[_Iterable[float]] = ..., start_path_speed: _Optional[float] = ..., end_path_speed: _Optional[float] = ..., grid_intervals: _Optional[int] = ...) -> None: ...
+    def __init__(self, max_velocity: _Optional[_Iterable[float]] = ..., max_acceleration: _Optional[_Iterable[float]] = ..., max_jerk: _Optional[_Iterable[float]] = ..., start_path_speed: _Optional[float] = ..., end_path_speed: _Optional[float] = ..., grid_intervals: _Optional[int] = ..., include_phase_plane: bool = ...) -> None: ...
 
 class TimeScaling(_message.Message):
     __slots__ = ["duration", "metric_speed", "time_optimal"]
@@ -641,7 +703,7 @@ class TwoPointSolverOptions(_message.Message):
     def __init__(self, tolerance: _Optional[float] = ..., max_iterations: _Optional[int] = ..., polish: bool = ..., polish_tolerance: _Optional[float] = ..., try_wraparound: bool = ..., method: _Optional[_Union[SolverMethod, str]] = ..., search: _Optional[_Union[TwoPointSearch, str]] = ..., search_seed: _Optional[int] = ...) -> None: ...
 
 class TwoPointSummary(_message.Message):
-    __slots__ = ["baseline", "chain", "constrained", "discretization_error", "duration", "endpoint_residual", "energy", "iterations", "length", "message", "nodes", "outcome", "polish_iterations", "polish_succeeded", "polished", "q1_target", "sample_count", "search", "solver", "solver_status", "time_law", "timings", "v0", "wrap"]
+    __slots__ = ["baseline", "chain", "constrained", "discretization_error", "duration", "endpoint_residual", "energy", "iterations", "length", "message", "nodes", "outcome", "pinv_baseline", "polish_iterations", "polish_succeeded", "polished", "q1_target", "sample_count", "search", "solver", "solver_status", "time_law", "timings", "v0", "wrap"]
     BASELINE_FIELD_NUMBER: _ClassVar[int]
     CHAIN_FIELD_NUMBER: _ClassVar[int]
     CONSTRAINED_FIELD_NUMBER: _ClassVar[int]
@@ -654,6 +716,7 @@ class TwoPointSummary(_message.Message):
     MESSAGE_FIELD_NUMBER: _ClassVar[int]
     NODES_FIELD_NUMBER: _ClassVar[int]
     OUTCOME_FIELD_NUMBER: _ClassVar[int]
+    PINV_BASELINE_FIELD_NUMBER: _ClassVar[int]
     POLISHED_FIELD_NUMBER: _ClassVar[int]
     POLISH_ITERATIONS_FIELD_NUMBER: _ClassVar[int]
     POLISH_SUCCEEDED_FIELD_NUMBER: _ClassVar[int]
@@ -678,6 +741,7 @@ class TwoPointSummary(_message.Message):
     message: str
     nodes: int
     outcome: TwoPointOutcome
+    pinv_baseline: PinvBaseline
     polish_iterations: int
     polish_succeeded: bool
     polished: bool
@@ -690,7 +754,7 @@ class TwoPointSummary(_message.Message):
     timings: TwoPointTimings
     v0: _containers.RepeatedScalarFieldContainer[float]
     wrap: _containers.RepeatedScalarFieldContainer[int]
-    def __init__(self, outcome: _Optional[_Union[TwoPointOutcome, str]] = ..., message: _Optional[str] = ..., solver_status: _Optional[str] = ..., iterations: _Optional[int] = ..., length: _Optional[float] = ..., energy: _Optional[float] = ..., endpoint_residual: _Optional[float] = ..., v0: _Optional[_Iterable[float]] = ..., q1_target: _Optional[_Iterable[float]] = ..., wrap: _Optional[_Iterable[int]] = ..., polished: bool = ..., polish_succeeded: bool = ..., polish_iterations: _Optional[int] = ..., constrained: bool = ..., discretization_error: _Optional[float] = ..., duration: _Optional[float] = ..., sample_count: _Optional[int] = ..., baseline: _Optional[_Union[Baseline, _Mapping]] = ..., timings: _Optional[_Union[TwoPointTimings, _Mapping]] = ..., nodes: _Optional[int] = ..., solver: _Optional[str] = ..., chain: _Optional[_Union[ChainInfo, _Mapping]] = ..., time_law: _Optional[_Union[TimeLaw, _Mapping]] = ..., search: _Optional[_Union[SearchReport, _Mapping]] = ...) -> None: ...
+    def __init__(self, outcome: _Optional[_Union[TwoPointOutcome, str]] = ..., message: _Optional[str] = ..., solver_status: _Optional[str] = ..., iterations: _Optional[int] = ..., length: _Optional[float] = ..., energy: _Optional[float] = ..., endpoint_residual: _Optional[float] = ..., v0: _Optional[_Iterable[float]] = ..., q1_target: _Optional[_Iterable[float]] = ..., wrap: _Optional[_Iterable[int]] = ..., polished: bool = ..., polish_succeeded: bool = ..., polish_iterations: _Optional[int] = ..., constrained: bool = ..., discretization_error: _Optional[float] = ..., duration: _Optional[float] = ..., sample_count: _Optional[int] = ..., baseline: _Optional[_Union[Baseline, _Mapping]] = ..., timings: _Optional[_Union[TwoPointTimings, _Mapping]] = ..., nodes: _Optional[int] = ..., solver: _Optional[str] = ..., chain: _Optional[_Union[ChainInfo, _Mapping]] = ..., time_law: _Optional[_Union[TimeLaw, _Mapping]] = ..., search: _Optional[_Union[SearchReport, _Mapping]] = ..., pinv_baseline: _Optional[_Union[PinvBaseline, _Mapping]] = ...) -> None: ...
 
 class TwoPointTimings(_message.Message):
     __slots__ = ["ipopt_seconds", "newton_seconds", "polish_seconds", "sampling_seconds", "server_seconds", "setup_seconds", "solve_seconds"]
@@ -734,6 +798,9 @@ class MetricKind(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
 class JointType(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
     __slots__ = []
 
+class BaselineKind(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
+    __slots__ = []
+
 class ShootOutcome(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
     __slots__ = []
 
@@ -750,4 +817,7 @@ class ConstraintKind(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
     __slots__ = []
 
 class TwoPointOutcome(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
+    __slots__ = []
+
+class PinvBaselineOutcome(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
     __slots__ = []
