@@ -19,7 +19,10 @@
 namespace geodesic::server {
 
 namespace {
-constexpr auto kCancelAfterStop = std::chrono::milliseconds(250);
+// How long a solve stopped at the grace has to write its shutdown status before gRPC cancels
+// the call: one Ipopt iteration of a large request (N = 20 000 on 3 joints) can take longer than
+// 250 ms. The process still exits within grace + 1 s (main.cc).
+constexpr auto kCancelAfterStop = std::chrono::milliseconds(500);
 }  // namespace
 
 Status ServiceLimits::Validate() const {

@@ -28,9 +28,10 @@ std::unique_ptr<v1::GeodesicService::Stub> StubFor(const ServerProcess& server) 
       grpc::CreateCustomChannel(server.target(), grpc::InsecureChannelCredentials(), args));
 }
 
-// A two-point solve that runs for seconds on Ipopt (6.8 s alone on this machine, 56 iterations:
-// 3R kinetic, N = 10 000, bounds that become active). The process-wide Ipopt lock serializes
-// such solves, so with eight in flight one runs and seven wait for the lock.
+// A two-point solve that runs for seconds on Ipopt (3R kinetic, N = 20 000, bounds that become
+// active, one local descent: about 5 s alone on this machine; at N = 10 000 it took 2.4 s, and
+// the first solve could then finish inside the test's 1.5 s + 2 s grace). The process-wide Ipopt
+// lock serializes such solves, so with eight in flight one runs and seven wait for the lock.
 v1::SolveTwoPointRequest LongIpoptSolve() {
   v1::SolveTwoPointRequest r;
   r.mutable_robot()->set_builtin_name("planar3r");
@@ -39,9 +40,10 @@ v1::SolveTwoPointRequest LongIpoptSolve() {
   for (double q : {2.5, -2.0, 1.5}) r.add_q1(q);
   for (double q : {-0.5, -2.2, -0.2}) r.mutable_limits()->add_lower(q);
   for (double q : {2.6, 0.3, 1.6}) r.mutable_limits()->add_upper(q);
-  r.set_nodes(10'000);
+  r.set_nodes(20'000);  // the server runs with --max-nodes 20000
   r.mutable_options()->set_method(v1::SOLVER_METHOD_IPOPT);
   r.mutable_options()->set_max_iterations(100'000);
+  r.mutable_options()->set_search(v1::TWO_POINT_SEARCH_LOCAL);
   return r;
 }
 
@@ -55,7 +57,7 @@ TEST(ServerProcess, ShutdownKeepsItsGraceWithEightLongSolvesInFlight) {
   if (kSanitized) GTEST_SKIP() << "a timing bound: measured in the uninstrumented build only";
   constexpr double kGrace = 2.0;
   ServerProcess server({"--max-concurrent-solves", "8", "--max-solves-per-peer", "8", "--threads",
-                        "32", "--shutdown-grace-seconds", "2"});
+                        "32", "--shutdown-grace-seconds", "2", "--max-nodes", "20000"});
   ASSERT_TRUE(server.ok()) << server.Log();
   constexpr int kSolves = 8;
   std::vector<grpc::Status> statuses(kSolves);
