@@ -50,7 +50,8 @@ add_executable(geodesic_cli
   proto_output.cc
   repeat.cc
   surface_flags.cc
-  time_law_flags.cc)
+  time_law_flags.cc
+  trajectory_output.cc)
 set_target_properties(geodesic_cli PROPERTIES OUTPUT_NAME geodesic)
 target_link_libraries(geodesic_cli PRIVATE geodesic_cli_rpc geodesic_cli_format geodesic_proto geodesic_rpc_support
                       geodesic_cli_health_proto CLI11::CLI11 gRPC::grpc++ geodesic_warnings)

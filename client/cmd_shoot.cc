@@ -16,6 +16,7 @@
 #include "svg_animate.h"
 #include "svg_plot.h"
 #include "time_law_flags.h"
+#include "trajectory_output.h"
 
 namespace geodesic::cli {
 namespace {
@@ -32,7 +33,7 @@ struct ShootFlags {
   long max_steps = 1'000'000;
   int batch_size = 0;
   int rows = 11;
-  std::string plot, animate, plot_surface;
+  FigureFlags figures;
   bool print_request = false;
   TimeOptimalFlags time_optimal;
   BaselineFlag baseline;
@@ -123,17 +124,12 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
 
   const std::string query = DescribeQuery(request.robot(), request.metric());
   SetTimeLawLimits(summary.time_law(), &trajectory);
-  if (f.connection.format == OutputFormat::kCsv) {
-    WriteTrajectoryCsv(trajectory, std::cout);
-  } else if (f.connection.format == OutputFormat::kJointTrajectory) {
-    WriteJointTrajectoryJson(trajectory, std::cout);
-  } else if (f.connection.format == OutputFormat::kTable) {
-    std::cout << "Initial-value geodesic (shoot)\n";
-    WriteSummary(Summary(summary, trajectory, query, result.peer, client_s), std::cout);
-    std::cout << '\n';
-    WriteActiveConstraints(summary.time_law(), trajectory, std::cout);
-    WriteTrajectoryTable(trajectory, f.rows, std::cout);
-  }
+  // Paper Fig. 3b: the joint interpolation between the same end points, for comparison.
+  // Fig. 9b: the pseudo-inverse baseline, with --baseline pinv or all.
+  SetBaselinePaths(f.baseline, summary.baseline(), summary.pinv_baseline(), &trajectory);
+  WriteTrajectoryOutput(f.connection.format, trajectory, "Initial-value geodesic (shoot)",
+                        Summary(summary, trajectory, query, result.peer, client_s),
+                        summary.time_law(), f.rows, std::cout);
   if (TimeLawFailed(summary.time_law())) {
     std::cerr << "warning: no trajectory within the limits: " << summary.time_law().message()
               << '\n';
@@ -143,33 +139,12 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
     std::cerr << "warning: integration did not complete: " << OutcomeName(summary.outcome())
               << (summary.message().empty() ? "" : ": " + summary.message()) << '\n';
   }
-  if (!f.plot.empty() && !trajectory.points.empty()) {
-    std::string error;
-    // Paper Fig. 3b: the joint interpolation between the same end points, for comparison.
-    // Fig. 9b: the pseudo-inverse baseline, with --baseline pinv or all.
-    SetBaselinePaths(f.baseline, summary.baseline(), summary.pinv_baseline(), &trajectory);
-    if (f.baseline.joint() && trajectory.baseline_ee.empty()) {
-      std::cerr << "warning: plot without baseline (the metric is singular on the chord)\n";
-    }
-    const std::string title = "Initial-value geodesic: " + query;
-    if (!WriteTrajectorySvg(trajectory, title, f.plot, &error)) {
-      std::cerr << "error: " << error << '\n';
-      result.exit_code = kExitOutputError;
-    } else if (f.connection.format == OutputFormat::kTable) {
-      std::cout << "plot written to " << f.plot << " (" << ExpectedCurveCount(trajectory)
-                << " curves)\n";
-    }
+  if (!f.figures.plot.empty() && f.baseline.joint() && trajectory.baseline_ee.empty()) {
+    std::cerr << "warning: plot without baseline (the metric is singular on the chord)\n";
   }
-  if (!f.animate.empty() && !trajectory.points.empty() &&
-      !WriteAnimationAndReport(trajectory, "Initial-value geodesic: " + query, f.animate,
-                               f.connection.format == OutputFormat::kTable, std::cout, std::cerr)) {
-    result.exit_code = kExitOutputError;
-  }
-  if (!f.plot_surface.empty() && !trajectory.points.empty()) {
-    const int code = PlotSurface(f.connection, stub, request.robot(), request.metric(), trajectory,
-                                 {}, "Riemannian surface (Fig. 5): " + query, f.plot_surface);
-    if (code != kExitOk) result.exit_code = code;
-  }
+  const int figures = WriteFigures(f.figures, trajectory, "Initial-value geodesic: " + query, query,
+                                   f.connection, stub, request.robot(), request.metric());
+  if (figures != kExitOk) result.exit_code = figures;
   return result;
 }
 
@@ -190,7 +165,7 @@ int RunShoot(const ShootFlags& f) {
   request.set_t_final(app.count("--t-final") ? f.t_final : ex ? ex->t_final : 1.0);
   f.sampling.Fill(app, request.mutable_sampling());
   // The figures draw the arm.
-  if (!f.plot.empty() || !f.animate.empty()) {
+  if (f.figures.DrawArm()) {
     request.mutable_sampling()->set_include_chain_points(true);
   }
   if (app.count("--rtol")) request.set_rtol(f.rtol);
@@ -198,7 +173,7 @@ int RunShoot(const ShootFlags& f) {
   if (app.count("--min-rcond")) request.set_min_rcond(f.min_rcond);
   if (app.count("--max-steps")) request.set_max_steps(f.max_steps);
   request.set_batch_size(f.batch_size);
-  request.set_include_baseline(!f.plot.empty());
+  request.set_include_baseline(!f.figures.plot.empty());
   request.set_baseline_kind(f.baseline.ToProto());
   std::optional<v1::TimeOptimal> time_optimal;
   if (!BuildTimeOptimal(f.time_optimal, f.model, app, &time_optimal, &error)) {
@@ -256,13 +231,11 @@ void AddShootCommand(CLI::App* parent, CommandAction* run) {
   app->add_option("--rows", flags->rows,
                   "Table format: samples shown (evenly spaced, first and last included); 0 = all")
       ->capture_default_str();
-  app->add_option("--plot", flags->plot,
-                  "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
-                  "end-effector path with the joint-interpolation baseline (Fig. 3a vs 3b) and "
-                  "the metric speed");
-  app->add_option("--animate", flags->animate, kAnimateFlagHelp);
+  flags->figures.Add(app,
+                     "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
+                     "end-effector path with the joint-interpolation baseline (Fig. 3a vs 3b) and "
+                     "the metric speed");
   AddBaselineFlag(app, &flags->baseline);
-  AddSurfaceOption(app, "--plot-surface", true, &flags->plot_surface);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunShoot(*flags); }; });

@@ -16,6 +16,7 @@
 #include "svg_animate.h"
 #include "svg_plot.h"
 #include "time_law_flags.h"
+#include "trajectory_output.h"
 #include "vector_parse.h"
 
 namespace geodesic::cli {
@@ -37,7 +38,7 @@ struct SolveFlags {
   TimeOptimalFlags time_optimal;
   int batch_size = 0;
   int rows = 11;
-  std::string plot, animate, plot_surface;
+  FigureFlags figures;
   bool print_request = false;
   std::string progress = "auto";
   std::string method = "auto";
@@ -167,17 +168,9 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
   const std::string query = DescribeQuery(request.robot(), request.metric());
   SetBaselinePaths(f.baseline, summary.baseline(), summary.pinv_baseline(), &trajectory);
   SetTimeLawLimits(summary.time_law(), &trajectory);
-  if (f.connection.format == OutputFormat::kCsv) {
-    WriteTrajectoryCsv(trajectory, std::cout);
-  } else if (f.connection.format == OutputFormat::kJointTrajectory) {
-    WriteJointTrajectoryJson(trajectory, std::cout);
-  } else if (f.connection.format == OutputFormat::kTable) {
-    std::cout << "Two-point geodesic (solve)\n";
-    WriteSummary(Summary(summary, trajectory, f.baseline, query, result.peer, client_s), std::cout);
-    std::cout << '\n';
-    WriteActiveConstraints(summary.time_law(), trajectory, std::cout);
-    WriteTrajectoryTable(trajectory, f.rows, std::cout);
-  }
+  WriteTrajectoryOutput(f.connection.format, trajectory, "Two-point geodesic (solve)",
+                        Summary(summary, trajectory, f.baseline, query, result.peer, client_s),
+                        summary.time_law(), f.rows, std::cout);
   if (!timed) {
     std::cerr << "warning: no trajectory within the limits: " << summary.time_law().message()
               << " (exit code " << kExitNotConverged << ")\n";
@@ -187,26 +180,9 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
               << (summary.message().empty() ? "" : ": " + summary.message())
               << "; the path is not a geodesic (exit code " << kExitNotConverged << ")\n";
   }
-  if (!f.plot.empty()) {
-    std::string error;
-    if (!WriteTrajectorySvg(trajectory, "Two-point geodesic: " + query, f.plot, &error)) {
-      std::cerr << "error: " << error << '\n';
-      result.exit_code = kExitOutputError;
-    } else if (f.connection.format == OutputFormat::kTable) {
-      std::cout << "plot written to " << f.plot << " (" << ExpectedCurveCount(trajectory)
-                << " curves)\n";
-    }
-  }
-  if (!f.animate.empty() && !trajectory.points.empty() &&
-      !WriteAnimationAndReport(trajectory, "Two-point geodesic: " + query, f.animate,
-                               f.connection.format == OutputFormat::kTable, std::cout, std::cerr)) {
-    result.exit_code = kExitOutputError;
-  }
-  if (!f.plot_surface.empty() && !trajectory.points.empty()) {
-    const int code = PlotSurface(f.connection, stub, request.robot(), request.metric(), trajectory,
-                                 {}, "Riemannian surface (Fig. 5): " + query, f.plot_surface);
-    if (code != kExitOk) result.exit_code = code;
-  }
+  const int figures = WriteFigures(f.figures, trajectory, "Two-point geodesic: " + query, query,
+                                   f.connection, stub, request.robot(), request.metric());
+  if (figures != kExitOk) result.exit_code = figures;
   return result;
 }
 
@@ -280,7 +256,7 @@ int RunSolve(const SolveFlags& f) {
   if (f.search == "exhaustive") options->set_search(v1::TWO_POINT_SEARCH_EXHAUSTIVE);
   f.sampling.Fill(app, request.mutable_sampling());
   // The figures draw the arm.
-  if (!f.plot.empty() || !f.animate.empty()) {
+  if (f.figures.DrawArm()) {
     request.mutable_sampling()->set_include_chain_points(true);
   }
   std::optional<v1::TimeOptimal> time_optimal;
@@ -387,13 +363,11 @@ void AddSolveCommand(CLI::App* parent, CommandAction* run) {
   app->add_option("--rows", flags->rows,
                   "Table format: samples shown (evenly spaced, first and last included); 0 = all")
       ->capture_default_str();
-  app->add_option("--plot", flags->plot,
-                  "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
-                  "end-effector path with the joint-interpolation baseline overlaid (Fig. 3a vs "
-                  "3b) and the metric speed");
-  app->add_option("--animate", flags->animate, kAnimateFlagHelp);
+  flags->figures.Add(app,
+                     "Write an SVG figure: joint angles and rates vs time (paper Fig. 2/4/8), the "
+                     "end-effector path with the joint-interpolation baseline overlaid (Fig. 3a "
+                     "vs 3b) and the metric speed");
   AddBaselineFlag(app, &flags->baseline);
-  AddSurfaceOption(app, "--plot-surface", true, &flags->plot_surface);
   app->add_flag("--print-request", flags->print_request,
                 "Print the request as protobuf canonical JSON and exit without sending it");
   app->callback([flags, run]() { *run = [flags]() { return RunSolve(*flags); }; });
