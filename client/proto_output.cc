@@ -28,7 +28,8 @@ void SetChain(const geodesic::v1::ChainInfo& chain, Trajectory* trajectory) {
   trajectory->joint_units.clear();
   for (const geodesic::v1::Joint& j : chain.joints()) {
     trajectory->joint_names.push_back(j.name());
-    trajectory->joint_units.push_back(j.type() == geodesic::v1::JOINT_TYPE_PRISMATIC ? "m" : "rad");
+    trajectory->joint_units.emplace_back(j.type() == geodesic::v1::JOINT_TYPE_PRISMATIC ? "m"
+                                                                                        : "rad");
   }
   // URDF arms name their base link; planar arms move in the x-y plane.
   trajectory->spatial = !chain.base_link().empty();

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "svg_util.h"
@@ -49,7 +50,8 @@ constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", 
 constexpr int kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
 
 struct Range {
-  double lo = INFINITY, hi = -INFINITY;
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
   void Add(double v) {
     if (!std::isfinite(v)) return;
     lo = std::min(lo, v);

@@ -590,7 +590,7 @@ StatusOr<BatchInput> BatchFromProto(const v1::SolveTwoPointBatchRequest& request
     if (request.knn() != 0) return InvalidArgumentError("knn", "must be 0 when pairs are given");
     in.items = BatchInput::Items::kPairs;
     for (const v1::ConfigurationPair& pair : request.pairs())
-      in.pairs.push_back({pair.i(), pair.j()});
+      in.pairs.emplace_back(pair.i(), pair.j());
     in.total = request.pairs_size();
   } else if (request.knn() != 0) {
     if (request.knn() < 0 || request.knn() >= std::max(n, 1)) {
@@ -615,9 +615,9 @@ StatusOr<BatchInput> BatchFromProto(const v1::SolveTwoPointBatchRequest& request
       by.clear();
       for (int j = 0; j < n; ++j) {
         if (j == i || !valid[static_cast<size_t>(j)]) continue;
-        by.push_back({WrappedDistance(in.configurations[static_cast<size_t>(i)],
-                                      in.configurations[static_cast<size_t>(j)], joint_limits),
-                      j});
+        by.emplace_back(WrappedDistance(in.configurations[static_cast<size_t>(i)],
+                                        in.configurations[static_cast<size_t>(j)], joint_limits),
+                        j);
       }
       const size_t k = std::min(by.size(), static_cast<size_t>(in.knn));
       std::partial_sort(by.begin(), by.begin() + static_cast<long>(k), by.end());

@@ -588,7 +588,7 @@ grpc::Status GeodesicServiceImpl::ListRobots(grpc::ServerContext* context,
   ++served_;
   RequestLog log(kListRobots, context->peer());
   if (auth_ != nullptr && !auth_->Allows(context->client_metadata())) {
-    const grpc::Status status = Unauthenticated();
+    grpc::Status status = Unauthenticated();
     log.SetStatus(rpc::GrpcCodeName(status.error_code()), status.error_message());
     return status;
   }

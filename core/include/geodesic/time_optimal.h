@@ -304,7 +304,7 @@ struct TimeOptimalTrajectory {
 /// ms without them (0.44 ms measured for the latter on an idle machine before).
 /// With jerk limits, each refinement pass costs about as much again plus ~4N path evaluations
 /// (with q'''); typically 10–25 passes. Thread-safe; no shared state.
-StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
+StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(const GeometricPathPtr& path,
                                                    const KinematicLimits& limits,
                                                    const TimeOptimalOptions& options);
 

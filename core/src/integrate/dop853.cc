@@ -141,13 +141,11 @@ class DenseStep final : public Dopri5Step {
     poly_[0] = dy;
     poly_[1] = h * kk[0] - dy;
     poly_[2] = 2.0 * dy - h * (kk[kStages] + kk[0]);
-    for (int i = 0; i < 4; ++i) {
-      poly_[static_cast<size_t>(3 + i)].setZero(y0->size());
+    for (size_t i = 0; i < 4; ++i) {
+      poly_[3 + i].setZero(y0->size());
       if (hermite_only_) continue;
-      for (int j = 0; j < 16; ++j) {
-        if (kD[i][j] != 0.0)
-          poly_[static_cast<size_t>(3 + i)].noalias() +=
-              (h * kD[i][j]) * kk[static_cast<size_t>(j)];
+      for (size_t j = 0; j < 16; ++j) {
+        if (kD[i][j] != 0.0) poly_[3 + i].noalias() += (h * kD[i][j]) * kk[j];
       }
     }
     ready_ = true;

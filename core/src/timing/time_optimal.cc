@@ -403,7 +403,7 @@ StatusOr<TimeOptimalTrajectory> ScaleWithinLimits(
 
 }  // namespace
 
-StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(GeometricPathPtr path,
+StatusOr<TimeOptimalTrajectory> TimeOptimalScaling(const GeometricPathPtr& path,
                                                    const KinematicLimits& limits,
                                                    const TimeOptimalOptions& options) {
   if (!path) return InvalidArgumentError("path", "is null");

@@ -8,8 +8,6 @@
 
 namespace geodesic {
 
-using internal::FormatDouble;
-
 namespace {
 
 std::string Indexed(const std::string& field, size_t i) {
