@@ -264,15 +264,12 @@ void TimeLawToProto(const TimeLawReport& report, v1::TimeLaw* out) {
   const PhasePlane& phase = report.phase_plane;
   if (phase.s.empty()) return;
   v1::PhasePlane* p = out->mutable_phase_plane();
-  const auto copy = [](const std::vector<double>& from,
-                       google::protobuf::RepeatedField<double>* to) {
-    to->Add(from.begin(), from.end());
-  };
-  copy(phase.s, p->mutable_s());
-  copy(phase.sdot, p->mutable_sdot());
-  copy(phase.grid_s, p->mutable_grid_s());
-  copy(phase.velocity_limit, p->mutable_velocity_limit());
-  copy(phase.controllable_limit, p->mutable_controllable_limit());
+  p->mutable_s()->Add(phase.s.begin(), phase.s.end());
+  p->mutable_sdot()->Add(phase.sdot.begin(), phase.sdot.end());
+  p->mutable_grid_s()->Add(phase.grid_s.begin(), phase.grid_s.end());
+  p->mutable_velocity_limit()->Add(phase.velocity_limit.begin(), phase.velocity_limit.end());
+  p->mutable_controllable_limit()->Add(phase.controllable_limit.begin(),
+                                       phase.controllable_limit.end());
 }
 
 StatusOr<TwoPointSearch> SearchFromProto(v1::TwoPointSearch search) {

@@ -24,31 +24,33 @@ namespace {
 // (the solution blows up there), not a numerical failure.
 constexpr double kCollapseRcondFactor = 1e6;
 
-// The path of a completed shot, retimed by the problem's time law. Keeps the geodesic's own time
-// (and says so) when the shot did not complete or the law cannot be applied.
-void Retime(const Metric& metric, const ShootingProblem& p, const StopSignal* stop,
+// The path of a completed shot, retimed by the problem's time law: true when the samples were
+// replaced (with their own end effector and chain points). Keeps the geodesic's own time (and
+// says so in the message) when the shot did not complete or the law cannot be applied.
+bool Retime(const Metric& metric, const ShootingProblem& p, const StopSignal* stop,
             ShootingResult* result) {
   const auto note = [result](const std::string& why) {
     result->message += (result->message.empty() ? "" : "; ") + ("time law not applied: " + why);
   };
   if (result->outcome != ShootingOutcome::kCompleted) {
     note("the shot did not complete");
-    return;
+    return false;
   }
   StatusOr<GeometricPathPtr> path = MakeGeodesicPath(metric, p.q0, p.qd0 * p.t_final, stop);
   if (!path.ok()) {
     note(path.status().ToString());
-    return;
+    return false;
   }
   const double length = std::sqrt(std::max(0.0, result->samples.front().speed_sq)) * p.t_final;
   StatusOr<TimedPath> timed =
       SampleTimeLaw(metric, *path, length, *p.time_scaling, p.sampling, stop);
   if (!timed.ok()) {
     note(timed.status().ToString());
-    return;
+    return false;
   }
   result->samples = std::move(timed->samples);
   result->time_law = std::move(timed->report);
+  return true;
 }
 
 }  // namespace
@@ -244,8 +246,8 @@ ShootingResult ShootingSolver::Run(const StopSignal* stop) const {
       break;
   }
   AttachEndEffector(metric, &result.samples);
-  AttachChainPoints(metric, p.sampling, &result.samples);
-  if (p.time_scaling) Retime(metric, p, stop, &result);  // resamples, chain points included
+  const bool retimed = p.time_scaling && Retime(metric, p, stop, &result);
+  if (!retimed) AttachChainPoints(metric, p.sampling, &result.samples);
   // The paper's comparison (Fig. 3b): joint interpolation to where the geodesic went.
   if (p.baseline_samples > 0 && result.samples.size() >= 2) {
     StatusOr<BaselineResult> baseline =
