@@ -173,6 +173,193 @@ void JwDerivatives(int n, int order, SpatialArmWorkspace* ws) {
   }
 }
 
+// The terms of WeightedMetric. Each adds c times its term into the upper triangles (j <= l) of g,
+// dg[k] and, for order 2, d2g[k*n+r] (k <= r); WeightedMetric zeroes them first and mirrors the
+// rest at the end.
+
+// Zeroes the upper triangles' storage of g, dg[k] and d2g[k*n+r] (k <= r).
+void ZeroTerms(int n, int order, MetricEval* out) {
+  out->g.setZero();
+  if (order >= 1) {
+    for (int k = 0; k < n; ++k) out->dg[k].setZero();
+  }
+  if (order >= 2) {
+    for (int k = 0; k < n; ++k) {
+      for (int r = k; r < n; ++r) out->d2g[k * n + r].setZero();
+    }
+  }
+}
+
+// Copies every upper triangle into its lower one, and d2g[k*n+r] into d2g[r*n+k].
+void MirrorTerms(int n, int order, MetricEval* out) {
+  MirrorUpper(n, &out->g);
+  if (order >= 1) {
+    for (int k = 0; k < n; ++k) MirrorUpper(n, &out->dg[k]);
+  }
+  if (order >= 2) {
+    for (int k = 0; k < n; ++k) {
+      for (int r = k; r < n; ++r) {
+        MirrorUpper(n, &out->d2g[k * n + r]);
+        if (r != k) out->d2g[r * n + k] = out->d2g[k * n + r];
+      }
+    }
+  }
+}
+
+// c·M: M_jl = S_j·F_l, and ∂_k M_jl = T_jk·F_l (j < k ≤ l), T_jk·P_kl + T_lk·P_kj (k > l) (see
+// the file comment). Fills ws->F, ws->T, ws->P.
+void AddKineticFirst(int n, int order, double c, SpatialArmWorkspace* ws, MetricEval* out) {
+  const Eigen::Index nn = n;
+  for (int l = 0; l < n; ++l) ws->F.col(l) = ws->comp[l].Apply(ws->S.col(l));
+  for (int l = 0; l < n; ++l) {
+    for (int j = 0; j <= l; ++j) out->g(j, l) += c * ws->S.col(j).dot(ws->F.col(l));
+  }
+  if (order < 1) return;
+  for (int j = 0; j < n; ++j) {
+    for (int k = j + 1; k < n; ++k) ws->T.col(j * nn + k) = CrossMotion(ws->S.col(j), ws->S.col(k));
+  }
+  for (int k = 1; k < n; ++k) {
+    for (int l = 0; l < k; ++l) ws->P.col(k * nn + l) = ws->comp[k].Apply(ws->S.col(l));
+  }
+  for (int k = 1; k < n; ++k) {
+    MatrixXd& d = out->dg[k];
+    for (int l = 0; l < n; ++l) {
+      if (k <= l) {
+        const Vector6d f = ws->F.col(l);
+        for (int j = 0; j < k; ++j) d(j, l) += c * ws->T.col(j * nn + k).dot(f);
+      } else {
+        const Vector6d tlk = ws->T.col(l * nn + k);
+        const Vector6d pkl = ws->P.col(k * nn + l);
+        for (int j = 0; j <= l; ++j) {
+          d(j, l) += c * (ws->T.col(j * nn + k).dot(pkl) + tlk.dot(ws->P.col(k * nn + j)));
+        }
+      }
+    }
+  }
+}
+
+// c·∂²M, by the three cases of the file comment (b ≤ l; a ≤ l < b; l < a). Needs
+// AddKineticFirst's F, T and P; fills ws->U and ws->Q.
+void AddKineticSecond(int n, double c, SpatialArmWorkspace* ws, MetricEval* out) {
+  const Eigen::Index nn = n;
+  for (int b = 1; b < n; ++b) {
+    for (int a = 1; a <= b; ++a) {
+      for (int j = 0; j < a; ++j) {
+        const Eigen::Index iu = (j * nn + a) * nn + b;
+        ws->U.col(iu) = CrossMotion(ws->T.col(j * nn + a), ws->S.col(b));
+        ws->Q.col((b * nn + j) * nn + a) = ws->comp[b].Apply(ws->T.col(j * nn + a));
+      }
+    }
+  }
+  for (int a = 1; a < n; ++a) {
+    for (int b = a; b < n; ++b) {
+      MatrixXd& d = out->d2g[a * n + b];
+      for (int l = 0; l < n; ++l) {
+        const int jmax = std::min(l, a - 1);
+        if (b <= l) {
+          const Vector6d f = ws->F.col(l);
+          for (int j = 0; j <= jmax; ++j) d(j, l) += c * ws->U.col((j * nn + a) * nn + b).dot(f);
+        } else if (a <= l) {
+          const Vector6d pbl = ws->P.col(b * nn + l);
+          const Vector6d tlb = ws->T.col(l * nn + b);
+          for (int j = 0; j <= jmax; ++j) {
+            d(j, l) += c * (ws->U.col((j * nn + a) * nn + b).dot(pbl) +
+                            tlb.dot(ws->Q.col((b * nn + j) * nn + a)));
+          }
+        } else {
+          const Vector6d pbl = ws->P.col(b * nn + l);
+          const Vector6d tlb = ws->T.col(l * nn + b);
+          const Vector6d ul = ws->U.col((l * nn + a) * nn + b);
+          const Vector6d ql = ws->Q.col((b * nn + l) * nn + a);
+          for (int j = 0; j <= jmax; ++j) {
+            d(j, l) +=
+                c * (ws->U.col((j * nn + a) * nn + b).dot(pbl) + ul.dot(ws->P.col(b * nn + j)) +
+                     tlb.dot(ws->Q.col((b * nn + j) * nn + a)) + ws->T.col(j * nn + b).dot(ql));
+          }
+        }
+      }
+    }
+  }
+}
+
+// c·J_vᵀJ_v and its derivatives by the product rule on H = ∂J_v and Tv = ∂²J_v.
+void AddArcLengthTerm(int n, int order, double c, SpatialArmWorkspace* ws, MetricEval* out) {
+  const Eigen::Index nn = n;
+  const Eigen::Matrix3Xd& jv = ws->jv;
+  for (int l = 0; l < n; ++l) {
+    for (int j = 0; j <= l; ++j) out->g(j, l) += c * jv.col(j).dot(jv.col(l));
+  }
+  JvDerivatives(n, order, ws);
+  if (order >= 1) {
+    for (int k = 0; k < n; ++k) {
+      MatrixXd& d = out->dg[k];
+      for (int l = 0; l < n; ++l) {
+        for (int j = 0; j <= l; ++j) {
+          d(j, l) +=
+              c * (ws->H.col(j * nn + k).dot(jv.col(l)) + jv.col(j).dot(ws->H.col(l * nn + k)));
+        }
+      }
+    }
+  }
+  if (order >= 2) {
+    for (int k = 0; k < n; ++k) {
+      for (int r = k; r < n; ++r) {
+        MatrixXd& d = out->d2g[k * n + r];
+        for (int l = 0; l < n; ++l) {
+          int x = l, y = k, z = r;
+          Sort3(x, y, z);
+          const Eigen::Vector3d tl = ws->Tv.col((x * nn + y) * nn + z);
+          for (int j = 0; j <= l; ++j) {
+            int u = j, v = k, s = r;
+            Sort3(u, v, s);
+            d(j, l) += c * (ws->Tv.col((u * nn + v) * nn + s).dot(jv.col(l)) +
+                            ws->H.col(j * nn + k).dot(ws->H.col(l * nn + r)) +
+                            ws->H.col(j * nn + r).dot(ws->H.col(l * nn + k)) + jv.col(j).dot(tl));
+          }
+        }
+      }
+    }
+  }
+}
+
+// c·J_ωᵀJ_ω and its derivatives by the product rule on W = ∂J_ω and W2 = ∂²J_ω.
+void AddRotationTerm(int n, int order, double c, SpatialArmWorkspace* ws, MetricEval* out) {
+  const Eigen::Index nn = n;
+  const Eigen::Matrix3Xd& jw = ws->jw;
+  for (int l = 0; l < n; ++l) {
+    for (int j = 0; j <= l; ++j) out->g(j, l) += c * jw.col(j).dot(jw.col(l));
+  }
+  JwDerivatives(n, order, ws);
+  if (order >= 1) {
+    for (int k = 0; k < n; ++k) {
+      MatrixXd& d = out->dg[k];
+      for (int l = k + 1; l < n; ++l) {
+        // W(j,k) = 0 unless k < j: only columns l > k get anything.
+        for (int j = 0; j <= l; ++j) {
+          d(j, l) +=
+              c * (ws->W.col(j * nn + k).dot(jw.col(l)) + jw.col(j).dot(ws->W.col(l * nn + k)));
+        }
+      }
+    }
+  }
+  if (order >= 2) {
+    for (int k = 0; k < n; ++k) {
+      for (int r = k; r < n; ++r) {
+        MatrixXd& d = out->d2g[k * n + r];
+        for (int l = k + 1; l < n; ++l) {
+          for (int j = 0; j <= l; ++j) {
+            double v = ws->W.col(j * nn + k).dot(ws->W.col(l * nn + r)) +
+                       ws->W.col(j * nn + r).dot(ws->W.col(l * nn + k));
+            if (r < j) v += ws->W2.col((j * nn + k) * nn + r).dot(jw.col(l));
+            if (r < l) v += jw.col(j).dot(ws->W2.col((l * nn + k) * nn + r));
+            d(j, l) += c * v;
+          }
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void SpatialArm::Forward(const VectorRef& q, bool inertias, SpatialArmWorkspace* ws) const {
@@ -341,180 +528,14 @@ void SpatialArm::WeightedMetric(const VectorRef& q, const MetricWeights& w, int 
   SpatialArmWorkspace& ws = ThreadWorkspace();
   ws.Reserve(n, order, need_m, need_v, need_w);
   Forward(q, need_m, &ws);
-
-  // Every term adds into the upper triangles (j <= l) of g, dg[k] and d2g[k*n+r] (k <= r); the
-  // rest is mirrored at the end.
-  out->g.setZero();
-  if (order >= 1) {
-    for (int k = 0; k < n; ++k) out->dg[k].setZero();
-  }
-  if (order >= 2) {
-    for (int k = 0; k < n; ++k) {
-      for (int r = k; r < n; ++r) out->d2g[k * n + r].setZero();
-    }
-  }
-  const Eigen::Index nn = n;
-
+  ZeroTerms(n, order, out);
   if (need_m) {
-    const double c = w.kinetic;
-    for (int l = 0; l < n; ++l) ws.F.col(l) = ws.comp[l].Apply(ws.S.col(l));
-    for (int l = 0; l < n; ++l) {
-      for (int j = 0; j <= l; ++j) out->g(j, l) += c * ws.S.col(j).dot(ws.F.col(l));
-    }
-    if (order >= 1) {
-      for (int j = 0; j < n; ++j) {
-        for (int k = j + 1; k < n; ++k)
-          ws.T.col(j * nn + k) = CrossMotion(ws.S.col(j), ws.S.col(k));
-      }
-      for (int k = 1; k < n; ++k) {
-        for (int l = 0; l < k; ++l) ws.P.col(k * nn + l) = ws.comp[k].Apply(ws.S.col(l));
-      }
-      for (int k = 1; k < n; ++k) {
-        MatrixXd& d = out->dg[k];
-        for (int l = 0; l < n; ++l) {
-          if (k <= l) {
-            const Vector6d f = ws.F.col(l);
-            for (int j = 0; j < k; ++j) d(j, l) += c * ws.T.col(j * nn + k).dot(f);
-          } else {
-            const Vector6d tlk = ws.T.col(l * nn + k);
-            const Vector6d pkl = ws.P.col(k * nn + l);
-            for (int j = 0; j <= l; ++j) {
-              d(j, l) += c * (ws.T.col(j * nn + k).dot(pkl) + tlk.dot(ws.P.col(k * nn + j)));
-            }
-          }
-        }
-      }
-    }
-    if (order >= 2) {
-      for (int b = 1; b < n; ++b) {
-        for (int a = 1; a <= b; ++a) {
-          for (int j = 0; j < a; ++j) {
-            const Eigen::Index iu = (j * nn + a) * nn + b;
-            ws.U.col(iu) = CrossMotion(ws.T.col(j * nn + a), ws.S.col(b));
-            ws.Q.col((b * nn + j) * nn + a) = ws.comp[b].Apply(ws.T.col(j * nn + a));
-          }
-        }
-      }
-      for (int a = 1; a < n; ++a) {
-        for (int b = a; b < n; ++b) {
-          MatrixXd& d = out->d2g[a * n + b];
-          for (int l = 0; l < n; ++l) {
-            const int jmax = std::min(l, a - 1);
-            if (b <= l) {
-              const Vector6d f = ws.F.col(l);
-              for (int j = 0; j <= jmax; ++j) d(j, l) += c * ws.U.col((j * nn + a) * nn + b).dot(f);
-            } else if (a <= l) {
-              const Vector6d pbl = ws.P.col(b * nn + l);
-              const Vector6d tlb = ws.T.col(l * nn + b);
-              for (int j = 0; j <= jmax; ++j) {
-                d(j, l) += c * (ws.U.col((j * nn + a) * nn + b).dot(pbl) +
-                                tlb.dot(ws.Q.col((b * nn + j) * nn + a)));
-              }
-            } else {
-              const Vector6d pbl = ws.P.col(b * nn + l);
-              const Vector6d tlb = ws.T.col(l * nn + b);
-              const Vector6d ul = ws.U.col((l * nn + a) * nn + b);
-              const Vector6d ql = ws.Q.col((b * nn + l) * nn + a);
-              for (int j = 0; j <= jmax; ++j) {
-                d(j, l) +=
-                    c * (ws.U.col((j * nn + a) * nn + b).dot(pbl) + ul.dot(ws.P.col(b * nn + j)) +
-                         tlb.dot(ws.Q.col((b * nn + j) * nn + a)) + ws.T.col(j * nn + b).dot(ql));
-              }
-            }
-          }
-        }
-      }
-    }
+    AddKineticFirst(n, order, w.kinetic, &ws, out);
+    if (order >= 2) AddKineticSecond(n, w.kinetic, &ws, out);
   }
-
-  if (need_v) {
-    const double c = w.arc_length;
-    const Eigen::Matrix3Xd& jv = ws.jv;
-    for (int l = 0; l < n; ++l) {
-      for (int j = 0; j <= l; ++j) out->g(j, l) += c * jv.col(j).dot(jv.col(l));
-    }
-    JvDerivatives(n, order, &ws);
-    if (order >= 1) {
-      for (int k = 0; k < n; ++k) {
-        MatrixXd& d = out->dg[k];
-        for (int l = 0; l < n; ++l) {
-          for (int j = 0; j <= l; ++j) {
-            d(j, l) +=
-                c * (ws.H.col(j * nn + k).dot(jv.col(l)) + jv.col(j).dot(ws.H.col(l * nn + k)));
-          }
-        }
-      }
-    }
-    if (order >= 2) {
-      for (int k = 0; k < n; ++k) {
-        for (int r = k; r < n; ++r) {
-          MatrixXd& d = out->d2g[k * n + r];
-          for (int l = 0; l < n; ++l) {
-            int x = l, y = k, z = r;
-            Sort3(x, y, z);
-            const Eigen::Vector3d tl = ws.Tv.col((x * nn + y) * nn + z);
-            for (int j = 0; j <= l; ++j) {
-              int u = j, v = k, s = r;
-              Sort3(u, v, s);
-              d(j, l) += c * (ws.Tv.col((u * nn + v) * nn + s).dot(jv.col(l)) +
-                              ws.H.col(j * nn + k).dot(ws.H.col(l * nn + r)) +
-                              ws.H.col(j * nn + r).dot(ws.H.col(l * nn + k)) + jv.col(j).dot(tl));
-            }
-          }
-        }
-      }
-    }
-  }
-
-  if (need_w) {
-    const double c = w.rotation;
-    const Eigen::Matrix3Xd& jw = ws.jw;
-    for (int l = 0; l < n; ++l) {
-      for (int j = 0; j <= l; ++j) out->g(j, l) += c * jw.col(j).dot(jw.col(l));
-    }
-    JwDerivatives(n, order, &ws);
-    if (order >= 1) {
-      for (int k = 0; k < n; ++k) {
-        MatrixXd& d = out->dg[k];
-        for (int l = k + 1; l < n; ++l) {
-          // W(j,k) = 0 unless k < j: only columns l > k get anything.
-          for (int j = 0; j <= l; ++j) {
-            d(j, l) +=
-                c * (ws.W.col(j * nn + k).dot(jw.col(l)) + jw.col(j).dot(ws.W.col(l * nn + k)));
-          }
-        }
-      }
-    }
-    if (order >= 2) {
-      for (int k = 0; k < n; ++k) {
-        for (int r = k; r < n; ++r) {
-          MatrixXd& d = out->d2g[k * n + r];
-          for (int l = k + 1; l < n; ++l) {
-            for (int j = 0; j <= l; ++j) {
-              double v = ws.W.col(j * nn + k).dot(ws.W.col(l * nn + r)) +
-                         ws.W.col(j * nn + r).dot(ws.W.col(l * nn + k));
-              if (r < j) v += ws.W2.col((j * nn + k) * nn + r).dot(jw.col(l));
-              if (r < l) v += jw.col(j).dot(ws.W2.col((l * nn + k) * nn + r));
-              d(j, l) += c * v;
-            }
-          }
-        }
-      }
-    }
-  }
-
-  MirrorUpper(n, &out->g);
-  if (order >= 1) {
-    for (int k = 0; k < n; ++k) MirrorUpper(n, &out->dg[k]);
-  }
-  if (order >= 2) {
-    for (int k = 0; k < n; ++k) {
-      for (int r = k; r < n; ++r) {
-        MirrorUpper(n, &out->d2g[k * n + r]);
-        if (r != k) out->d2g[r * n + k] = out->d2g[k * n + r];
-      }
-    }
-  }
+  if (need_v) AddArcLengthTerm(n, order, w.arc_length, &ws, out);
+  if (need_w) AddRotationTerm(n, order, w.rotation, &ws, out);
+  MirrorTerms(n, order, out);
 }
 
 bool SpatialArm::GeodesicForce(const VectorRef& q, const VectorRef& qd, const MetricWeights& w,
