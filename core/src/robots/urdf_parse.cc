@@ -298,36 +298,59 @@ struct Contribution {
 
 }  // namespace
 
-// Builds the model; friend of SpatialArm.
+// Builds the model; friend of SpatialArm. Build() runs the steps below in order, each on the
+// model urdfdom parsed and the arm under construction.
 class SpatialArmBuilder {
  public:
   static StatusOr<std::shared_ptr<const SpatialArm>> Build(const urdf::ModelInterface& model,
                                                            const UrdfOptions& options);
+
+ private:
+  using ChainIndex = std::unordered_map<std::string, int>;
+
+  // Every joint's and link's numbers.
+  static Status ValidateModel(const urdf::ModelInterface& model);
+  // The joints from base_link down to the end effector, base first.
+  static StatusOr<std::vector<urdf::JointConstSharedPtr>> ChainPath(
+      const urdf::ModelInterface& model, const std::string& base_name, const UrdfOptions& options);
+  // The path's movable joints into arm->joints_ and arm->limits_, with their chain indices.
+  static Status AddChainJoints(const std::vector<urdf::JointConstSharedPtr>& path,
+                               const std::string& base_name, const UrdfOptions& options,
+                               SpatialArm* arm, ChainIndex* chain_index);
+  // options.rate_limits into the chain joints' JointInfo.
+  static Status ApplyRateLimits(const UrdfOptions& options, const ChainIndex& chain_index,
+                                SpatialArm* arm);
+  // Every movable joint off the chain, locked at 0, in depth-first order from the root; one that
+  // mimics a chain joint would move with q, which a locked joint cannot.
+  static Status LockOffChainJoints(const urdf::LinkConstSharedPtr& root,
+                                   const ChainIndex& chain_index, SpatialArm* arm);
+  // Walks base_link's subtree, giving each link its body (−1: fixed to the base) and its pose in
+  // that body's frame: the chain bodies' joint frames and axes, the end effector's pose in the
+  // last body, and each body's inertial parts (in the body frame).
+  static Status WalkBodies(const urdf::ModelInterface& model, const urdf::LinkConstSharedPtr& base,
+                           const UrdfOptions& options, const ChainIndex& chain_index,
+                           SpatialArm* arm, std::vector<std::vector<Contribution>>* parts);
+  // Merges each body's parts about their common centre of mass (exact: parallel-axis theorem).
+  static void MergeInertias(const std::vector<std::vector<Contribution>>& parts, SpatialArm* arm);
 };
 
-StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
-    const urdf::ModelInterface& model, const UrdfOptions& options) {
+Status SpatialArmBuilder::ValidateModel(const urdf::ModelInterface& model) {
   for (const auto& [name, joint] : model.joints_) {
     if (joint) GEODESIC_RETURN_IF_ERROR(ValidateJoint(*joint));
   }
   for (const auto& [name, link] : model.links_) {
     if (link) GEODESIC_RETURN_IF_ERROR(ValidateInertial(*link));
   }
-  const urdf::LinkConstSharedPtr root = model.getRoot();
-  if (!root) return UrdfError("URDF has no root link");
+  return OkStatus();
+}
 
-  const std::string base_name = options.base_link.empty() ? root->name : options.base_link;
-  const urdf::LinkConstSharedPtr base = model.getLink(base_name);
-  if (!base) {
-    return InvalidArgumentError(
-        "base_link", "unknown link '" + base_name + "' in robot '" + model.getName() + "'");
-  }
+StatusOr<std::vector<urdf::JointConstSharedPtr>> SpatialArmBuilder::ChainPath(
+    const urdf::ModelInterface& model, const std::string& base_name, const UrdfOptions& options) {
   const urdf::LinkConstSharedPtr ee = model.getLink(options.end_effector_link);
   if (!ee) {
     return InvalidArgumentError("end_effector_link", "unknown link '" + options.end_effector_link +
                                                          "' in robot '" + model.getName() + "'");
   }
-
   // The path from the end effector up to base_link (urdfdom guarantees a tree; the step bound
   // guards anyway).
   std::vector<urdf::JointConstSharedPtr> path;
@@ -347,12 +370,12 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
                                                          "': it is not below it");
   }
   std::reverse(path.begin(), path.end());
+  return path;
+}
 
-  auto arm = std::shared_ptr<SpatialArm>(new SpatialArm());
-  arm->name_ = options.name.empty() ? model.getName() : options.name;
-  arm->base_link_ = base_name;
-  arm->end_effector_link_ = options.end_effector_link;
-  std::unordered_map<std::string, int> chain_index;
+Status SpatialArmBuilder::AddChainJoints(const std::vector<urdf::JointConstSharedPtr>& path,
+                                         const std::string& base_name, const UrdfOptions& options,
+                                         SpatialArm* arm, ChainIndex* chain_index) {
   for (const urdf::JointConstSharedPtr& j : path) {
     const std::string who = "joint '" + j->name + "' on the chain from '" + base_name + "' to '" +
                             options.end_effector_link + "'";
@@ -382,7 +405,7 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
       info.max_velocity = j->limits->velocity > 0.0 ? j->limits->velocity : inf;
       info.max_effort = j->limits->effort > 0.0 ? j->limits->effort : inf;
     }
-    chain_index[j->name] = static_cast<int>(arm->joints_.size());
+    (*chain_index)[j->name] = static_cast<int>(arm->joints_.size());
     arm->joints_.push_back(std::move(info));
   }
   const int n = static_cast<int>(arm->joints_.size());
@@ -397,6 +420,11 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
                                                          base_name + "' and '" +
                                                          options.end_effector_link + "'");
   }
+  return OkStatus();
+}
+
+Status SpatialArmBuilder::ApplyRateLimits(const UrdfOptions& options, const ChainIndex& chain_index,
+                                          SpatialArm* arm) {
   for (size_t r = 0; r < options.rate_limits.size(); ++r) {
     const UrdfOptions::RateLimits& rl = options.rate_limits[r];
     const std::string field = "rate_limits[" + std::to_string(r) + "]";
@@ -416,34 +444,40 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
     arm->joints_[it->second].max_acceleration = rl.max_acceleration;
     arm->joints_[it->second].max_jerk = rl.max_jerk;
   }
+  return OkStatus();
+}
 
-  // Every movable joint off the chain is locked at 0, listed in depth-first order from the root;
-  // one that mimics a chain joint would move with q, which a locked joint cannot.
-  {
-    std::vector<urdf::LinkConstSharedPtr> stack{root};
-    while (!stack.empty()) {
-      const urdf::LinkConstSharedPtr l = stack.back();
-      stack.pop_back();
-      for (auto it = l->child_joints.rbegin(); it != l->child_joints.rend(); ++it) {
-        const urdf::JointSharedPtr& j = *it;
-        if (!chain_index.count(j->name) && IsMovable(j->type)) {
-          if (j->mimic && chain_index.count(j->mimic->joint_name)) {
-            return UrdfError("joint '" + j->name + "' (off the chain) mimics chain joint '" +
-                             j->mimic->joint_name + "'; that is not supported");
-          }
-          arm->locked_joints_.push_back(j->name);
+Status SpatialArmBuilder::LockOffChainJoints(const urdf::LinkConstSharedPtr& root,
+                                             const ChainIndex& chain_index, SpatialArm* arm) {
+  std::vector<urdf::LinkConstSharedPtr> stack{root};
+  while (!stack.empty()) {
+    const urdf::LinkConstSharedPtr l = stack.back();
+    stack.pop_back();
+    for (auto it = l->child_joints.rbegin(); it != l->child_joints.rend(); ++it) {
+      const urdf::JointSharedPtr& j = *it;
+      if (!chain_index.count(j->name) && IsMovable(j->type)) {
+        if (j->mimic && chain_index.count(j->mimic->joint_name)) {
+          return UrdfError("joint '" + j->name + "' (off the chain) mimics chain joint '" +
+                           j->mimic->joint_name + "'; that is not supported");
         }
-      }
-      for (auto it = l->child_links.rbegin(); it != l->child_links.rend(); ++it) {
-        stack.push_back(*it);
+        arm->locked_joints_.push_back(j->name);
       }
     }
+    for (auto it = l->child_links.rbegin(); it != l->child_links.rend(); ++it) {
+      stack.push_back(*it);
+    }
   }
+  return OkStatus();
+}
 
-  // Walk base_link's subtree, giving each link its body (−1: fixed to the base) and its pose in
-  // that body's frame. Bodies' frames are the child links of the chain joints.
+Status SpatialArmBuilder::WalkBodies(const urdf::ModelInterface& model,
+                                     const urdf::LinkConstSharedPtr& base,
+                                     const UrdfOptions& options, const ChainIndex& chain_index,
+                                     SpatialArm* arm,
+                                     std::vector<std::vector<Contribution>>* parts) {
+  const int n = arm->dof();
   arm->bodies_.resize(n);
-  std::vector<std::vector<Contribution>> parts(n);
+  parts->assign(n, {});
   bool ee_seen = false;
   struct Item {
     urdf::LinkConstSharedPtr link;
@@ -458,7 +492,7 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
     if (item.body >= 0 && l.inertial && l.inertial->mass > 0.0) {
       const Pose inertial = Compose(item.in_body, ToPose(l.inertial->origin));
       const Eigen::Matrix3d local = InertiaTensor(*l.inertial);
-      parts[item.body].push_back(
+      (*parts)[item.body].push_back(
           {l.inertial->mass, inertial.pos, inertial.rot * local * inertial.rot.transpose()});
     }
     if (l.name == options.end_effector_link) {
@@ -487,9 +521,12 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
     }
   }
   if (!ee_seen) return InternalError("end effector not reached");
+  return OkStatus();
+}
 
-  // Merge each body's parts about their common centre of mass (exact: parallel-axis theorem).
-  for (int i = 0; i < n; ++i) {
+void SpatialArmBuilder::MergeInertias(const std::vector<std::vector<Contribution>>& parts,
+                                      SpatialArm* arm) {
+  for (int i = 0; i < arm->dof(); ++i) {
     SpatialArm::Body& b = arm->bodies_[i];
     b.mass = 0.0;
     b.com.setZero();
@@ -507,6 +544,33 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
       b.inertia.diagonal().array() += c.mass * d.squaredNorm();
     }
   }
+}
+
+StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
+    const urdf::ModelInterface& model, const UrdfOptions& options) {
+  GEODESIC_RETURN_IF_ERROR(ValidateModel(model));
+  const urdf::LinkConstSharedPtr root = model.getRoot();
+  if (!root) return UrdfError("URDF has no root link");
+  const std::string base_name = options.base_link.empty() ? root->name : options.base_link;
+  const urdf::LinkConstSharedPtr base = model.getLink(base_name);
+  if (!base) {
+    return InvalidArgumentError(
+        "base_link", "unknown link '" + base_name + "' in robot '" + model.getName() + "'");
+  }
+  StatusOr<std::vector<urdf::JointConstSharedPtr>> path = ChainPath(model, base_name, options);
+  if (!path.ok()) return path.status();
+
+  auto arm = std::shared_ptr<SpatialArm>(new SpatialArm());
+  arm->name_ = options.name.empty() ? model.getName() : options.name;
+  arm->base_link_ = base_name;
+  arm->end_effector_link_ = options.end_effector_link;
+  ChainIndex chain_index;
+  GEODESIC_RETURN_IF_ERROR(AddChainJoints(*path, base_name, options, arm.get(), &chain_index));
+  GEODESIC_RETURN_IF_ERROR(ApplyRateLimits(options, chain_index, arm.get()));
+  GEODESIC_RETURN_IF_ERROR(LockOffChainJoints(root, chain_index, arm.get()));
+  std::vector<std::vector<Contribution>> parts;
+  GEODESIC_RETURN_IF_ERROR(WalkBodies(model, base, options, chain_index, arm.get(), &parts));
+  MergeInertias(parts, arm.get());
   return std::shared_ptr<const SpatialArm>(std::move(arm));
 }
 
