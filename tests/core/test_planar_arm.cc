@@ -283,8 +283,8 @@ TEST(RobotMetric, ArcLengthOnRedundantArmIsConstructibleButRejectedAtCheck) {
   ASSERT_THAT(m, IsOk());
   ASSERT_TRUE((*m)->StructuralRankDeficiency().has_value());
   EXPECT_EQ(*(*m)->StructuralRankDeficiency(),
-            "arc-length metric of a planar 3-joint arm has rank 2 < 3; use the kinetic or "
-            "combined metric");
+            "arc-length metric of a planar 3-joint arm has rank 2 < 3; use the kinetic, "
+            "combined or pose metric");
   GeometryWorkspace ws;
   const Status s = CheckPositiveDefinite(**m, VectorXd::Constant(3, 0.4), "q0", &ws);
   EXPECT_THAT(s, IsErrorWithField(StatusCode::kFailedPrecondition, "q0"));

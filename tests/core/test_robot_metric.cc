@@ -6,12 +6,14 @@
 #include <cmath>
 #include <numbers>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "core/test_util.h"
 #include "geodesic/planar_arm.h"
 #include "geodesic/robot_metric.h"
 #include "geodesic/shooting.h"
+#include "geodesic/spatial_arm.h"
 
 namespace geodesic {
 namespace {
@@ -116,6 +118,31 @@ TEST(RobotMetric, PoseGeodesicIsAStraightLineAtAConstantTurnRate) {
     EXPECT_NEAR(s.speed_sq, velocity.squaredNorm(), 1e-10 * velocity.squaredNorm());
   }
   EXPECT_LT(worst, 1e-9);
+}
+
+}  // namespace
+}  // namespace geodesic
+
+namespace geodesic {
+namespace {
+
+TEST(RobotMetric, ArcLengthRankMessageNamesThePoseMetricOnSpatialArms) {
+  // 6 joints: the pose metric has full rank, so it is one of the suggestions.
+  const MetricPtr ur5 = *MakeRobotMetric(*BuiltinSpatialArm("ur5"), {MetricKind::kArcLength});
+  ASSERT_TRUE(ur5->StructuralRankDeficiency().has_value());
+  EXPECT_THAT(*ur5->StructuralRankDeficiency(),
+              ::testing::HasSubstr("rank at most 3 < 6; use the kinetic, combined or pose metric"));
+  // 7 joints: the pose metric is rank deficient too, and the message says so.
+  const MetricPtr panda = *MakeRobotMetric(*BuiltinSpatialArm("panda"), {MetricKind::kArcLength});
+  ASSERT_TRUE(panda->StructuralRankDeficiency().has_value());
+  EXPECT_THAT(*panda->StructuralRankDeficiency(),
+              ::testing::HasSubstr("rank at most 3 < 7; use the kinetic or combined metric (the "
+                                   "pose metric has rank at most 6 < 7 here too)"));
+  // The pose metric's own message on a 7-joint arm suggests the other two only.
+  const MetricPtr pose = *MakeRobotMetric(*BuiltinSpatialArm("panda"), {MetricKind::kPose});
+  ASSERT_TRUE(pose->StructuralRankDeficiency().has_value());
+  EXPECT_THAT(*pose->StructuralRankDeficiency(),
+              ::testing::EndsWith("; use the kinetic or combined metric"));
 }
 
 }  // namespace

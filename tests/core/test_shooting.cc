@@ -298,7 +298,7 @@ TEST(Shoot, RejectsSingularStartWithReason) {
   EXPECT_THAT(r3, IsErrorWithField(StatusCode::kFailedPrecondition, "q0"));
   EXPECT_THAT(r3.status().message(),
               HasSubstr("arc-length metric of a planar 3-joint arm has rank 2 < 3; use the "
-                        "kinetic or combined metric"));
+                        "kinetic, combined or pose metric"));
 }
 
 TEST(Shoot, ZeroVelocityStaysPut) {

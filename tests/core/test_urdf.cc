@@ -254,6 +254,24 @@ TEST(UrdfErrors, LowerLimitAboveUpper) {
       PandaOptions(), "urdf_xml", {"panda_joint4", "exceeds upper"});
 }
 
+TEST(UrdfErrors, LinkWithTwoParentJoints) {
+  // base -> l1 -> l2 plus a second joint base -> l2: not a tree. urdfdom accepts it (the later
+  // joint overwrites l2's parent), so FromUrdf must refuse it itself, naming the link and both
+  // joints (it was INTERNAL "end effector is not on the last chain body").
+  const std::string text = R"(<robot name="loop">
+  <link name="base"/><link name="l1"/><link name="l2"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="base"/><child link="l2"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>)";
+  UrdfOptions o;
+  o.end_effector_link = "l2";
+  ExpectError(text, o, "urdf_xml", {"link 'l2'", "two parent joints", "'j2'", "'j3'"});
+}
+
 // ---------------------------------------------------------------------------------------------
 // What FromUrdf reads.
 

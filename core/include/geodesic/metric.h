@@ -111,7 +111,7 @@ inline constexpr double kDefaultMinRcond = 1e-12;
 /// Evaluates g (order 0) at q and checks that it is symmetric positive definite with
 /// reciprocal condition number >= min_rcond. On failure returns kFailedPrecondition naming
 /// `field`, the point and the reason, e.g. "arc-length metric of planar 3R arm has rank 2 < 3;
-/// use the kinetic or combined metric" or "metric is singular at q = (0.5, 0): rcond 3e-17".
+/// use the kinetic, combined or pose metric" or "metric is singular at q = (0.5, 0): rcond 3e-17".
 Status CheckPositiveDefinite(const Metric& metric, const VectorRef& q, const std::string& field,
                              GeometryWorkspace* ws, double min_rcond = kDefaultMinRcond);
 

@@ -59,7 +59,8 @@ struct MetricSpec {
 /// redundant arm, dof > task_dim; the pose metric with dof > task_dim + rotation_dim) is
 /// constructible: its StructuralRankDeficiency() makes CheckPositiveDefinite fail with
 /// kFailedPrecondition, e.g. "arc-length metric of a planar 3-joint arm has rank 2 < 3; use the
-/// kinetic or combined metric".
+/// kinetic, combined or pose metric" (the pose metric is suggested where it has full rank; for a
+/// 7-joint arm the message says that it is rank deficient too).
 StatusOr<MetricPtr> MakeRobotMetric(RobotPtr robot, const MetricSpec& spec);
 
 }  // namespace geodesic

@@ -72,10 +72,20 @@ class RobotMetric final : public Metric {
                                  ? "combined metric with d = 0 (pure arc-length)"
                              : spec_.kind == MetricKind::kPose ? "pose metric"
                                                                : "arc-length metric";
+    // The pose metric is full rank where the end effector's pose has as many coordinates as the
+    // arm has joints (a 6-joint spatial arm, the planar 3R); else it is rank deficient too.
+    const int pose_rank = robot_->task_dim() + robot_->rotation_dim();
+    std::string advice = "; use the kinetic or combined metric";
+    if (spec_.kind != MetricKind::kPose) {
+      advice = robot_->dof() <= pose_rank
+                   ? "; use the kinetic, combined or pose metric"
+                   : "; use the kinetic or combined metric (the pose metric has rank at most " +
+                         std::to_string(pose_rank) + " < " + std::to_string(robot_->dof()) +
+                         " here too)";
+    }
     return name + " of " + ArmLabel(*robot_) + " has rank " +
            (robot_->task_dim() == 2 && weights_.rotation == 0.0 ? "" : "at most ") +
-           std::to_string(rank) + " < " + std::to_string(robot_->dof()) +
-           "; use the kinetic or combined metric";
+           std::to_string(rank) + " < " + std::to_string(robot_->dof()) + advice;
   }
 
  private:

@@ -308,7 +308,7 @@ class SpatialArmBuilder {
  private:
   using ChainIndex = std::unordered_map<std::string, int>;
 
-  // Every joint's and link's numbers.
+  // Every joint's and link's numbers, and that no link has two parent joints.
   static Status ValidateModel(const urdf::ModelInterface& model);
   // The joints from base_link down to the end effector, base first.
   static StatusOr<std::vector<urdf::JointConstSharedPtr>> ChainPath(
@@ -340,6 +340,17 @@ Status SpatialArmBuilder::ValidateModel(const urdf::ModelInterface& model) {
   }
   for (const auto& [name, link] : model.links_) {
     if (link) GEODESIC_RETURN_IF_ERROR(ValidateInertial(*link));
+  }
+  // urdfdom accepts a link that is the child of two joints (the later one overwrites its parent
+  // joint); a URDF is a tree, so such a graph is refused here, naming both joints.
+  std::unordered_map<std::string, std::string> parent_joint;
+  for (const auto& [name, joint] : model.joints_) {
+    if (!joint) continue;
+    const auto [it, inserted] = parent_joint.emplace(joint->child_link_name, name);
+    if (!inserted) {
+      return UrdfError("link '" + joint->child_link_name + "' has two parent joints, '" +
+                       it->second + "' and '" + name + "'; a URDF must be a tree");
+    }
   }
   return OkStatus();
 }
