@@ -15,6 +15,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # KDL: an independent kinematics/dynamics implementation for the SpatialArm tests and bench
   liborocos-kdl-dev libkdl-parser-dev
+  # FCL: the independent oracle of the collision tests (signed distances, dense path checks)
+  libfcl-dev
   python3-grpcio python3-protobuf python3-scipy python3-numpy python3-yaml
   # the Python client package (client/python): an offline pip install into a venv
   python3-venv python3-pip python3-setuptools python3-wheel

@@ -11,7 +11,9 @@
 #   src/two_point/     the two-point solver: problem, discrete energy, Newton and Ipopt back ends,
 #                      polish, sampling
 #   src/timing/        time-optimal path parameterization (TOPP-RA) under joint limits
-#   robots/            the built-in arms' URDFs with their provenance (SOURCES.md)
+#   src/collision/     scenes, the sphere collision checker, the dense path clearance check
+#   robots/            the built-in arms' URDFs with their provenance (SOURCES.md), and their
+#                      collision spheres (robots/collision/, SOURCES.md there)
 # Internal headers live beside their sources and are included as "two_point/energy.h"; tests reach
 # them through the geodesic_core_internal target, never through relative paths.
 find_package(urdfdom CONFIG REQUIRED)
@@ -31,7 +33,21 @@ add_custom_command(
   COMMENT "Embedding the built-in URDFs"
   VERBATIM)
 
-add_library(geodesic_core ${GEODESIC_CORE_SOURCES} ${GEODESIC_EMBEDDED_CC})
+# The built-in arms' collision spheres (core/robots/collision/SOURCES.md), as C++ tables.
+set(GEODESIC_BUILTIN_SPHERES ${CMAKE_CURRENT_SOURCE_DIR}/robots/collision/panda_spheres.json
+    ${CMAKE_CURRENT_SOURCE_DIR}/robots/collision/ur5_spheres.json
+    ${CMAKE_CURRENT_SOURCE_DIR}/robots/collision/iiwa14_spheres.json)
+set(GEODESIC_EMBEDDED_SPHERES_CC ${CMAKE_CURRENT_BINARY_DIR}/embedded_spheres.cc)
+add_custom_command(
+  OUTPUT ${GEODESIC_EMBEDDED_SPHERES_CC}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${GEODESIC_EMBEDDED_SPHERES_CC}
+          "-DINPUTS=${GEODESIC_BUILTIN_SPHERES}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_spheres.cmake
+  DEPENDS ${GEODESIC_BUILTIN_SPHERES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_spheres.cmake
+  COMMENT "Embedding the built-in arms' collision spheres"
+  VERBATIM)
+
+add_library(geodesic_core ${GEODESIC_CORE_SOURCES} ${GEODESIC_EMBEDDED_CC}
+                          ${GEODESIC_EMBEDDED_SPHERES_CC})
 target_include_directories(geodesic_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(geodesic_core PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT

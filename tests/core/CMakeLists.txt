@@ -8,7 +8,11 @@ pkg_check_modules(OROCOS_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 find_package(urdfdom CONFIG REQUIRED)
 find_library(GEODESIC_KDL_PARSER_LIBRARY kdl_parser REQUIRED)
 find_path(GEODESIC_KDL_PARSER_INCLUDE kdl_parser/kdl_parser.hpp REQUIRED)
-set(GEODESIC_KDL_TESTS test_spatial_arm test_urdf)
+set(GEODESIC_KDL_TESTS test_spatial_arm test_urdf test_collision_model)
+# FCL (Debian libfcl-dev 0.7, the collision library MoveIt uses): the independent oracle of the
+# signed distances and of the dense path check, for those tests only (core does not link it).
+find_package(fcl CONFIG REQUIRED)
+set(GEODESIC_FCL_TESTS test_signed_distance test_path_clearance)
 
 foreach(src ${GEODESIC_CORE_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -20,6 +24,9 @@ foreach(src ${GEODESIC_CORE_TESTS})
     target_include_directories(core_${name} SYSTEM PRIVATE ${GEODESIC_KDL_PARSER_INCLUDE})
     target_link_libraries(core_${name} PRIVATE PkgConfig::OROCOS_KDL ${GEODESIC_KDL_PARSER_LIBRARY}
                           urdfdom::urdfdom_model)
+  endif()
+  if(name IN_LIST GEODESIC_FCL_TESTS)
+    target_link_libraries(core_${name} PRIVATE fcl)
   endif()
   gtest_discover_tests(core_${name} TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)
 endforeach()

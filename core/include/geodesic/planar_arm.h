@@ -48,6 +48,16 @@ class PlanarArm final : public Robot {
   void WeightedMetric(const VectorRef& q, const MetricWeights& w, int order,
                       MetricEval* out) const override;
 
+  /// Collision geometry (robot.h): bodies "base", "link1" .. "link<n>"; link i's frame has its
+  /// origin at joint i and its x axis along the link (its tip at (l_i, 0, 0)). A planar arm has
+  /// no spheres of its own: a request gives them, or a radius per link (scene.h).
+  const std::vector<std::string>& body_names() const override { return body_names_; }
+  std::optional<LinkFrame> FindLink(std::string_view link) const override;
+  void ComputeBodyKinematics(const VectorRef& q, BodyKinematics* out) const override;
+  const std::vector<CollisionSphere>& collision_spheres() const override { return no_spheres_; }
+  const std::vector<std::pair<int, int>>& allowed_body_pairs() const override { return no_pairs_; }
+  const std::string& collision_note() const override { return no_note_; }
+
  private:
   PlanarArm(std::string name, std::vector<double> lengths, std::vector<double> masses,
             JointLimits limits);
@@ -60,6 +70,10 @@ class PlanarArm final : public Robot {
   std::vector<double> masses_;
   JointLimits limits_;
   std::vector<JointInfo> joints_;
+  std::vector<std::string> body_names_;
+  std::vector<CollisionSphere> no_spheres_;
+  std::vector<std::pair<int, int>> no_pairs_;
+  std::string no_note_;
 };
 
 /// The paper's arms: "planar2r" and "planar3r", unit lengths and unit tip masses.

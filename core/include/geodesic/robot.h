@@ -10,7 +10,10 @@
 // robot; a planar arm and a URDF arm differ only in how they evaluate the family.
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -46,6 +49,36 @@ struct MetricWeights {
   double arc_length = 0.0;
   double rotation = 0.0;
   double kinetic = 0.0;
+};
+
+/// A sphere fixed to a robot link: the robot's collision model is a set of these (proto
+/// CollisionSphere). Centre in the link's frame, metres; radius metres, > 0.
+struct CollisionSphere {
+  std::string link;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
+/// Where a link sits on the robot: the rigid body it belongs to (index into
+/// Robot::body_names()) and its frame's pose in that body's frame (p_body = rotation·p_link +
+/// position).
+struct LinkFrame {
+  int body = 0;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+/// The robot's rigid bodies and joint axes at one configuration, base frame, metres
+/// (Robot::ComputeBodyKinematics). Body b's frame maps to the base frame as
+/// p_base = rotation[b]·p_body + position.col(b). Body 0 is the base (identity); body j + 1 is
+/// moved by joint j, and its origin position.col(j + 1) lies on joint j's axis.
+struct BodyKinematics {
+  std::vector<Eigen::Matrix3d> rotation;  ///< body_count() rotations, body → base
+  Eigen::Matrix3Xd position;              ///< 3 × body_count() body origins
+  Eigen::Matrix3Xd axis;                  ///< 3 × dof() unit joint axes (joint j: column j)
+
+  /// Sizes the members (no allocation when already that size).
+  void Resize(int bodies, int dof);
 };
 
 /// A serial manipulator model. Implementations are immutable and thread-safe: every evaluation
@@ -90,6 +123,30 @@ class Robot {
     (void)q, (void)qd, (void)w, (void)g, (void)r;
     return false;
   }
+
+  // --- Collision geometry (collision.h builds its checker on these) ---------------------------
+
+  /// The rigid bodies, dof() + 1 of them: "base" (everything fixed to the base) first, then the
+  /// body moved by each chain joint, named after the joint's child link (it includes the links
+  /// fixed to it). The order of proto RobotGeometryInfo.bodies and Sample.body_poses.
+  virtual const std::vector<std::string>& body_names() const = 0;
+  int body_count() const { return dof() + 1; }
+  /// The body and pose of a link by name; nullopt for a name that is not a link of the model
+  /// (for a URDF arm: links below base_link; a planar arm: "base", "link1" .. "link<n>").
+  virtual std::optional<LinkFrame> FindLink(std::string_view link) const = 0;
+  /// Body poses and joint axes at q (dof() finite entries). Resizes *out on first use only;
+  /// allocation-free afterwards. Thread-safe.
+  virtual void ComputeBodyKinematics(const VectorRef& q, BodyKinematics* out) const = 0;
+  /// The robot's own collision spheres, link frames (built-in arms: their shipped sphere sets;
+  /// URDF arms: their <collision> spheres and cylinders); empty when it has none.
+  virtual const std::vector<CollisionSphere>& collision_spheres() const = 0;
+  /// Body pairs (a < b, not adjacent) whose spheres the robot's model never checks against each
+  /// other (the built-in arms' derived lists, core/robots/collision/SOURCES.md); adjacent bodies
+  /// are never checked and are not listed.
+  virtual const std::vector<std::pair<int, int>>& allowed_body_pairs() const = 0;
+  /// What the robot's collision model left out (e.g. "ignored <collision> box on link 'x'");
+  /// empty when nothing. Quoted in the error for a robot without spheres.
+  virtual const std::string& collision_note() const = 0;
 };
 
 using RobotPtr = std::shared_ptr<const Robot>;

@@ -17,6 +17,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -48,6 +49,17 @@ struct UrdfOptions {
     double max_jerk = std::numeric_limits<double>::infinity();
   };
   std::vector<RateLimits> rate_limits;
+  /// The collision model. Empty (the default): the URDF's own, read from its <collision>
+  /// elements: a <sphere> becomes that sphere; a <cylinder> (radius r, length L, along the
+  /// collision frame's z axis) a chain of m = max(2, ceil(L/r) + 1) spheres (at most 64: then
+  /// spacing L/63) centred on its axis from end to end, spacing h = L/(m − 1), each of radius
+  /// √(r² + h²/4), whose union contains the cylinder (every point of it is within h/2 along the
+  /// axis of a centre); <box> and <mesh> are ignored, and collision_note() says so.
+  /// Non-empty: these spheres (link frames) replace the URDF's.
+  std::vector<CollisionSphere> collision_spheres;
+  /// Pairs of links whose bodies' spheres are never checked against each other (besides
+  /// adjacent bodies): the built-in arms' derived lists. Each link must be on the model.
+  std::vector<std::pair<std::string, std::string>> allowed_collision_links;
 };
 
 /// An immutable serial-chain model built from a URDF.
@@ -151,6 +163,20 @@ class SpatialArm final : public Robot {
   };
   BodyInertia body_inertia(int i) const;
 
+  /// Collision geometry (robot.h). Bodies: "base" (base_link with everything fixed to it), then
+  /// the child link of each chain joint. FindLink knows every link below base_link (links under
+  /// locked joints sit on their parent body at q = 0).
+  const std::vector<std::string>& body_names() const override { return body_names_; }
+  std::optional<LinkFrame> FindLink(std::string_view link) const override;
+  void ComputeBodyKinematics(const VectorRef& q, BodyKinematics* out) const override;
+  const std::vector<CollisionSphere>& collision_spheres() const override {
+    return collision_spheres_;
+  }
+  const std::vector<std::pair<int, int>>& allowed_body_pairs() const override {
+    return allowed_body_pairs_;
+  }
+  const std::string& collision_note() const override { return collision_note_; }
+
  private:
   // Chain body i: the child link of chain joint i with every link fixed to it.
   struct Body {
@@ -180,6 +206,11 @@ class SpatialArm final : public Robot {
   std::vector<Body> bodies_;
   Eigen::Vector3d ee_in_last_ = Eigen::Vector3d::Zero();  // end effector in the last body's frame
   Eigen::Matrix3d ee_rot_in_last_ = Eigen::Matrix3d::Identity();
+  std::vector<std::string> body_names_;
+  std::vector<std::pair<std::string, LinkFrame>> link_frames_;  // sorted by name
+  std::vector<CollisionSphere> collision_spheres_;
+  std::vector<std::pair<int, int>> allowed_body_pairs_;
+  std::string collision_note_;
 };
 
 /// Names of the built-in real arms, embedded in the library: "ur5e", "ur5", "panda", "iiwa14"
@@ -197,5 +228,16 @@ std::string_view BuiltinSpatialArmUrdf(const std::string& name);
 /// Errors: kInvalidArgument on field "name" for an unknown name (the message lists the known
 /// ones).
 StatusOr<std::shared_ptr<const SpatialArm>> BuiltinSpatialArm(const std::string& name);
+
+/// A built-in arm's collision spheres as shipped (core/robots/collision/, SOURCES.md there: the
+/// Drake sets for panda (66 spheres) and iiwa14 (46), VAMP's for ur5 (23)), link frames; empty for
+/// ur5e (no permissively licensed set exists: a request must send its spheres) and for unknown
+/// names. BuiltinSpatialArm(name)->collision_spheres() holds the same.
+std::vector<CollisionSphere> BuiltinCollisionSpheres(std::string_view name);
+
+/// A built-in arm's allowed self-collision pairs besides adjacent bodies, as pairs of the links
+/// that name the bodies (body_names()); BuiltinSpatialArm(name)->allowed_body_pairs() holds them
+/// as body indices. Derived by DeriveAllowedBodyPairs (collision.h); see SOURCES.md.
+std::vector<std::pair<std::string, std::string>> BuiltinAllowedLinks(std::string_view name);
 
 }  // namespace geodesic

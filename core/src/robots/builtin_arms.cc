@@ -6,6 +6,7 @@
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "geodesic/spatial_arm.h"
@@ -60,6 +61,32 @@ constexpr BuiltinSpec kBuiltins[] = {
 };
 constexpr int kBuiltinCount = static_cast<int>(sizeof(kBuiltins) / sizeof(kBuiltins[0]));
 
+// The built-in arms' allowed self-collision pairs besides adjacent bodies, by the child links
+// that name the bodies: what DeriveAllowedBodyPairs (collision.h) gives for the arm's sphere set
+// with its default options (core/robots/collision/SOURCES.md says how; a test re-derives it).
+struct BuiltinAllowedPair {
+  const char* robot;
+  const char* a;
+  const char* b;
+};
+constexpr BuiltinAllowedPair kBuiltinAllowedPairs[] = {
+    {"panda", "panda_link0", "panda_link2"},  {"panda", "panda_link0", "panda_link3"},
+    {"panda", "panda_link0", "panda_link4"},  {"panda", "panda_link1", "panda_link3"},
+    {"panda", "panda_link1", "panda_link4"},  {"panda", "panda_link2", "panda_link4"},
+    {"panda", "panda_link3", "panda_link5"},  {"panda", "panda_link3", "panda_link6"},
+    {"panda", "panda_link3", "panda_link7"},  {"panda", "panda_link4", "panda_link6"},
+    {"panda", "panda_link4", "panda_link7"},  {"ur5", "wrist_1_link", "wrist_3_link"},
+    {"iiwa14", "base", "iiwa_link_2"},        {"iiwa14", "base", "iiwa_link_3"},
+    {"iiwa14", "base", "iiwa_link_4"},        {"iiwa14", "iiwa_link_1", "iiwa_link_3"},
+    {"iiwa14", "iiwa_link_1", "iiwa_link_4"}, {"iiwa14", "iiwa_link_1", "iiwa_link_5"},
+    {"iiwa14", "iiwa_link_1", "iiwa_link_6"}, {"iiwa14", "iiwa_link_1", "iiwa_link_7"},
+    {"iiwa14", "iiwa_link_2", "iiwa_link_4"}, {"iiwa14", "iiwa_link_2", "iiwa_link_5"},
+    {"iiwa14", "iiwa_link_2", "iiwa_link_6"}, {"iiwa14", "iiwa_link_2", "iiwa_link_7"},
+    {"iiwa14", "iiwa_link_3", "iiwa_link_5"}, {"iiwa14", "iiwa_link_3", "iiwa_link_6"},
+    {"iiwa14", "iiwa_link_3", "iiwa_link_7"}, {"iiwa14", "iiwa_link_4", "iiwa_link_6"},
+    {"iiwa14", "iiwa_link_4", "iiwa_link_7"},
+};
+
 struct Slot {
   std::once_flag once;
   StatusOr<std::shared_ptr<const SpatialArm>> arm = InternalError("not parsed");
@@ -78,6 +105,24 @@ std::string_view EmbeddedText(std::string_view name) {
 }
 
 }  // namespace
+
+std::vector<CollisionSphere> BuiltinCollisionSpheres(std::string_view name) {
+  std::vector<CollisionSphere> spheres;
+  for (int i = 0; i < internal::kEmbeddedSphereCount; ++i) {
+    const internal::EmbeddedSphere& e = internal::kEmbeddedSpheres[i];
+    if (name != e.robot) continue;
+    spheres.push_back({e.link, Eigen::Vector3d(e.x, e.y, e.z), e.radius});
+  }
+  return spheres;
+}
+
+std::vector<std::pair<std::string, std::string>> BuiltinAllowedLinks(std::string_view name) {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const BuiltinAllowedPair& p : kBuiltinAllowedPairs) {
+    if (name == p.robot) pairs.emplace_back(p.a, p.b);
+  }
+  return pairs;
+}
 
 std::vector<std::string> BuiltinSpatialArmNames() {
   std::vector<std::string> names;
@@ -109,6 +154,8 @@ StatusOr<std::shared_ptr<const SpatialArm>> BuiltinSpatialArm(const std::string&
         options.rate_limits.push_back(
             {kBuiltins[i].joints[j], kBuiltins[i].max_acceleration[j], kBuiltins[i].max_jerk[j]});
       }
+      options.collision_spheres = BuiltinCollisionSpheres(kBuiltins[i].name);
+      options.allowed_collision_links = BuiltinAllowedLinks(kBuiltins[i].name);
       StatusOr<std::shared_ptr<const SpatialArm>> arm =
           SpatialArm::FromUrdf(std::string(text), options);
       // The embedded texts are tested; a failure here is a bug in core, not bad input.

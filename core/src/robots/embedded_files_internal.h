@@ -1,6 +1,6 @@
 #pragma once
 // Text files embedded into the library at build time (core/cmake/embed_files.cmake writes the
-// definitions from core/robots/*.urdf).
+// definitions from core/robots/*.urdf; embed_spheres.cmake the sphere table).
 
 #include <cstddef>
 #include <string_view>
@@ -19,5 +19,16 @@ struct EmbeddedFile {
 
 extern const EmbeddedFile kEmbeddedFiles[];
 extern const int kEmbeddedFileCount;
+
+// One collision sphere of a built-in arm (core/cmake/embed_spheres.cmake writes the table from
+// core/robots/collision/*_spheres.json): centre in the link's frame and radius, metres.
+struct EmbeddedSphere {
+  const char* robot;  // "panda", "ur5", "iiwa14"
+  const char* link;
+  double x, y, z, radius;
+};
+
+extern const EmbeddedSphere kEmbeddedSpheres[];
+extern const int kEmbeddedSphereCount;
 
 }  // namespace geodesic::internal

@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "geodesic/planar_arm.h"
@@ -95,6 +97,37 @@ PlanarArm::PlanarArm(std::string name, std::vector<double> lengths, std::vector<
     joint.upper = limits_.upper[i];
     joint.type = limits_.IsPeriodic(i) ? JointType::kContinuous : JointType::kRevolute;
     joints_.push_back(std::move(joint));
+  }
+  body_names_.emplace_back("base");
+  for (int i = 0; i < dof(); ++i) body_names_.push_back("link" + std::to_string(i + 1));
+}
+
+std::optional<LinkFrame> PlanarArm::FindLink(std::string_view link) const {
+  for (size_t b = 0; b < body_names_.size(); ++b) {
+    if (link == body_names_[b]) {
+      LinkFrame frame;
+      frame.body = static_cast<int>(b);
+      return frame;
+    }
+  }
+  return std::nullopt;
+}
+
+void PlanarArm::ComputeBodyKinematics(const VectorRef& q, BodyKinematics* out) const {
+  const int n = dof();
+  out->Resize(n + 1, n);
+  out->rotation[0].setIdentity();
+  out->position.col(0).setZero();
+  double phi = 0.0;
+  Eigen::Vector2d joint = Eigen::Vector2d::Zero();  // joint i's position
+  for (int i = 0; i < n; ++i) {
+    phi += q[i];
+    const double c = std::cos(phi), s = std::sin(phi);
+    Eigen::Matrix3d& r = out->rotation[static_cast<size_t>(i) + 1];
+    r << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+    out->position.col(i + 1) << joint.x(), joint.y(), 0.0;
+    out->axis.col(i) = Eigen::Vector3d::UnitZ();
+    joint += lengths_[i] * Eigen::Vector2d(c, s);
   }
 }
 

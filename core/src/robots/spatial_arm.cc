@@ -22,6 +22,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "geodesic/spatial_arm.h"
@@ -425,6 +429,37 @@ SpatialArm::BodyInertia SpatialArm::body_inertia(int i) const {
   out.com = bodies_[i].com;
   out.inertia = bodies_[i].inertia;
   return out;
+}
+
+std::optional<LinkFrame> SpatialArm::FindLink(std::string_view link) const {
+  const auto it = std::lower_bound(link_frames_.begin(), link_frames_.end(), link,
+                                   [](const std::pair<std::string, LinkFrame>& e,
+                                      std::string_view name) { return e.first < name; });
+  if (it == link_frames_.end() || it->first != link) return std::nullopt;
+  return it->second;
+}
+
+void SpatialArm::ComputeBodyKinematics(const VectorRef& q, BodyKinematics* out) const {
+  const int n = dof();
+  out->Resize(n + 1, n);
+  out->rotation[0].setIdentity();
+  out->position.col(0).setZero();
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Body& b = bodies_[i];
+    p += r * b.pos_fixed;
+    const Eigen::Matrix3d r_joint = r * b.rot_fixed;
+    out->axis.col(i) = r_joint * b.axis;
+    if (b.prismatic) {
+      p += out->axis.col(i) * q[i];
+      r = r_joint;
+    } else {
+      r = r_joint * AxisRotation(b.axis, std::sin(q[i]), std::cos(q[i]));
+    }
+    out->rotation[static_cast<size_t>(i) + 1] = r;
+    out->position.col(i + 1) = p;
+  }
 }
 
 Eigen::Vector3d SpatialArm::EndEffectorPosition(const VectorRef& q) const {

@@ -6,6 +6,7 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -296,6 +297,82 @@ struct Contribution {
   Eigen::Matrix3d inertia;  // about com, body axes
 };
 
+// What a URDF's <collision> elements gave: spheres in link frames, and what was ignored.
+struct UrdfCollision {
+  std::vector<CollisionSphere> spheres;
+  int ignored_boxes = 0, ignored_meshes = 0, ignored_other = 0;
+  std::vector<std::string> ignored_links;  // first few, for the note
+};
+
+// Cap on the spheres that cover one <cylinder> (longer ones get wider spacing).
+constexpr int kMaxCylinderSpheres = 64;
+
+// A cylinder of radius r and length `length` along z of `frame`, centred at its origin, as a
+// chain of spheres on its axis (see UrdfOptions::collision_spheres for the covering argument).
+void CoverCylinder(const std::string& link, const Pose& frame, double r, double length,
+                   std::vector<CollisionSphere>* out) {
+  int m = std::max(2, static_cast<int>(std::ceil(length / r)) + 1);
+  m = std::min(m, kMaxCylinderSpheres);
+  const double h = length / (m - 1);
+  const double radius = std::sqrt(r * r + 0.25 * h * h);
+  for (int k = 0; k < m; ++k) {
+    const double z = -0.5 * length + h * k;
+    out->push_back({link, frame.pos + frame.rot.col(2) * z, radius});
+  }
+}
+
+// The sphere and cylinder primitives of one link's <collision> elements, in the link's frame.
+Status ReadCollision(const urdf::Link& l, UrdfCollision* out) {
+  for (const urdf::CollisionSharedPtr& c : l.collision_array) {
+    if (!c || !c->geometry) continue;
+    const std::string who = "link '" + l.name + "': <collision>";
+    if (!Finite(c->origin)) return UrdfError(who + " <origin> has a non-finite value");
+    const Pose frame = ToPose(c->origin);
+    const urdf::Geometry& g = *c->geometry;
+    if (g.type == urdf::Geometry::SPHERE) {
+      const double r = static_cast<const urdf::Sphere&>(g).radius;
+      if (!std::isfinite(r) || !(r > 0.0)) {
+        return UrdfError(who + " <sphere> radius must be finite and > 0, got " + FormatDouble(r));
+      }
+      out->spheres.push_back({l.name, frame.pos, r});
+    } else if (g.type == urdf::Geometry::CYLINDER) {
+      const auto& cyl = static_cast<const urdf::Cylinder&>(g);
+      if (!std::isfinite(cyl.radius) || !(cyl.radius > 0.0) || !std::isfinite(cyl.length) ||
+          cyl.length < 0.0) {
+        return UrdfError(who + " <cylinder> needs a finite radius > 0 and length >= 0, got " +
+                         FormatDouble(cyl.radius) + " and " + FormatDouble(cyl.length));
+      }
+      CoverCylinder(l.name, frame, cyl.radius, cyl.length, &out->spheres);
+    } else {
+      if (g.type == urdf::Geometry::BOX) {
+        ++out->ignored_boxes;
+      } else if (g.type == urdf::Geometry::MESH) {
+        ++out->ignored_meshes;
+      } else {
+        ++out->ignored_other;
+      }
+      if (out->ignored_links.size() < 4 &&
+          std::find(out->ignored_links.begin(), out->ignored_links.end(), l.name) ==
+              out->ignored_links.end()) {
+        out->ignored_links.push_back(l.name);
+      }
+    }
+  }
+  return OkStatus();
+}
+
+std::string CollisionNote(const UrdfCollision& c) {
+  const int ignored = c.ignored_boxes + c.ignored_meshes + c.ignored_other;
+  if (ignored == 0) return {};
+  std::string links;
+  for (const std::string& l : c.ignored_links) links += (links.empty() ? "'" : ", '") + l + "'";
+  return "ignored " + std::to_string(ignored) + " <collision> element(s) that are not spheres or " +
+         "cylinders (" + std::to_string(c.ignored_boxes) + " box, " +
+         std::to_string(c.ignored_meshes) + " mesh, " + std::to_string(c.ignored_other) +
+         " other; on links " + links +
+         (ignored > static_cast<int>(c.ignored_links.size()) ? ", ..." : "") + ")";
+}
+
 }  // namespace
 
 // Builds the model; friend of SpatialArm. Build() runs the steps below in order, each on the
@@ -329,9 +406,12 @@ class SpatialArmBuilder {
   // last body, and each body's inertial parts (in the body frame).
   static Status WalkBodies(const urdf::ModelInterface& model, const urdf::LinkConstSharedPtr& base,
                            const UrdfOptions& options, const ChainIndex& chain_index,
-                           SpatialArm* arm, std::vector<std::vector<Contribution>>* parts);
+                           SpatialArm* arm, std::vector<std::vector<Contribution>>* parts,
+                           UrdfCollision* collision);
   // Merges each body's parts about their common centre of mass (exact: parallel-axis theorem).
   static void MergeInertias(const std::vector<std::vector<Contribution>>& parts, SpatialArm* arm);
+  // The collision model: options.collision_spheres or the URDF's, and the allowed body pairs.
+  static Status SetCollisionModel(const UrdfOptions& options, UrdfCollision urdf, SpatialArm* arm);
 };
 
 Status SpatialArmBuilder::ValidateModel(const urdf::ModelInterface& model) {
@@ -484,11 +564,13 @@ Status SpatialArmBuilder::LockOffChainJoints(const urdf::LinkConstSharedPtr& roo
 Status SpatialArmBuilder::WalkBodies(const urdf::ModelInterface& model,
                                      const urdf::LinkConstSharedPtr& base,
                                      const UrdfOptions& options, const ChainIndex& chain_index,
-                                     SpatialArm* arm,
-                                     std::vector<std::vector<Contribution>>* parts) {
+                                     SpatialArm* arm, std::vector<std::vector<Contribution>>* parts,
+                                     UrdfCollision* collision) {
   const int n = arm->dof();
   arm->bodies_.resize(n);
   parts->assign(n, {});
+  arm->body_names_.assign(static_cast<size_t>(n) + 1, "base");
+  std::vector<std::string>* body_names = &arm->body_names_;
   bool ee_seen = false;
   struct Item {
     urdf::LinkConstSharedPtr link;
@@ -500,6 +582,12 @@ Status SpatialArmBuilder::WalkBodies(const urdf::ModelInterface& model,
     const Item item = stack.back();
     stack.pop_back();
     const urdf::Link& l = *item.link;
+    LinkFrame frame;
+    frame.body = item.body + 1;
+    frame.rotation = item.in_body.rot;
+    frame.position = item.in_body.pos;
+    arm->link_frames_.emplace_back(l.name, frame);
+    if (options.collision_spheres.empty()) GEODESIC_RETURN_IF_ERROR(ReadCollision(l, collision));
     if (item.body >= 0 && l.inertial && l.inertial->mass > 0.0) {
       const Pose inertial = Compose(item.in_body, ToPose(l.inertial->origin));
       const Eigen::Matrix3d local = InertiaTensor(*l.inertial);
@@ -528,10 +616,49 @@ Status SpatialArmBuilder::WalkBodies(const urdf::ModelInterface& model,
       b.pos_fixed = origin.pos;
       b.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z).normalized();
       b.prismatic = j->type == urdf::Joint::PRISMATIC;
+      (*body_names)[static_cast<size_t>(i) + 1] = child->name;
       stack.push_back({child, i, Pose{}});
     }
   }
   if (!ee_seen) return InternalError("end effector not reached");
+  std::sort(arm->link_frames_.begin(), arm->link_frames_.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  return OkStatus();
+}
+
+Status SpatialArmBuilder::SetCollisionModel(const UrdfOptions& options, UrdfCollision urdf,
+                                            SpatialArm* arm) {
+  if (options.collision_spheres.empty()) {
+    arm->collision_spheres_ = std::move(urdf.spheres);
+    arm->collision_note_ = CollisionNote(urdf);
+  } else {
+    for (size_t i = 0; i < options.collision_spheres.size(); ++i) {
+      const CollisionSphere& c = options.collision_spheres[i];
+      const std::string field = "collision_spheres[" + std::to_string(i) + "]";
+      if (!arm->FindLink(c.link)) {
+        return InvalidArgumentError(field + ".link", "'" + c.link + "' is not a link of the arm");
+      }
+      if (!c.center.allFinite() || !std::isfinite(c.radius) || !(c.radius > 0.0)) {
+        return InvalidArgumentError(field, "needs a finite centre and a finite radius > 0");
+      }
+    }
+    arm->collision_spheres_ = options.collision_spheres;
+  }
+  for (size_t i = 0; i < options.allowed_collision_links.size(); ++i) {
+    const auto& [a, b] = options.allowed_collision_links[i];
+    const std::optional<LinkFrame> fa = arm->FindLink(a), fb = arm->FindLink(b);
+    if (!fa || !fb) {
+      return InvalidArgumentError("allowed_collision_links[" + std::to_string(i) + "]",
+                                  "'" + (fa ? b : a) + "' is not a link of the arm");
+    }
+    if (fa->body == fb->body) continue;
+    arm->allowed_body_pairs_.emplace_back(std::min(fa->body, fb->body),
+                                          std::max(fa->body, fb->body));
+  }
+  std::sort(arm->allowed_body_pairs_.begin(), arm->allowed_body_pairs_.end());
+  arm->allowed_body_pairs_.erase(
+      std::unique(arm->allowed_body_pairs_.begin(), arm->allowed_body_pairs_.end()),
+      arm->allowed_body_pairs_.end());
   return OkStatus();
 }
 
@@ -580,8 +707,11 @@ StatusOr<std::shared_ptr<const SpatialArm>> SpatialArmBuilder::Build(
   GEODESIC_RETURN_IF_ERROR(ApplyRateLimits(options, chain_index, arm.get()));
   GEODESIC_RETURN_IF_ERROR(LockOffChainJoints(root, chain_index, arm.get()));
   std::vector<std::vector<Contribution>> parts;
-  GEODESIC_RETURN_IF_ERROR(WalkBodies(model, base, options, chain_index, arm.get(), &parts));
+  UrdfCollision collision;
+  GEODESIC_RETURN_IF_ERROR(
+      WalkBodies(model, base, options, chain_index, arm.get(), &parts, &collision));
   MergeInertias(parts, arm.get());
+  GEODESIC_RETURN_IF_ERROR(SetCollisionModel(options, std::move(collision), arm.get()));
   return std::shared_ptr<const SpatialArm>(std::move(arm));
 }
 
