@@ -13,11 +13,16 @@ set(GEODESIC_KDL_TESTS test_spatial_arm test_urdf test_collision_model)
 # signed distances and of the dense path check, for those tests only (core does not link it).
 find_package(fcl CONFIG REQUIRED)
 set(GEODESIC_FCL_TESTS test_signed_distance test_path_clearance)
+# Tests that read data from the source tree (examples/scenes, core/robots/collision).
+set(GEODESIC_DATA_TESTS test_collision_model test_path_clearance test_scene)
 
 foreach(src ${GEODESIC_CORE_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(core_${name} ${src})
   target_include_directories(core_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  if(name IN_LIST GEODESIC_DATA_TESTS)
+    target_compile_definitions(core_${name} PRIVATE GEODESIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
   target_link_libraries(core_${name} PRIVATE geodesic_core_internal geodesic_warnings GTest::gtest
                         GTest::gmock GTest::gtest_main)
   if(name IN_LIST GEODESIC_KDL_TESTS)

@@ -11,9 +11,10 @@
 //  - every robot sphere against every obstacle, except the (link, obstacle) pairs the scene
 //    allows;
 //  - with self-collision on (the default): every sphere against every sphere of another body,
-//    except adjacent bodies (b, b + 1), the robot's allowed pairs (Robot::allowed_body_pairs) and
-//    the bodies of the scene's allowed (link, other link) pairs. Spheres on one body are never
-//    checked against each other.
+//    except adjacent bodies (b, b + 1), the robot's allowed pairs (Robot::allowed_body_pairs),
+//    the bodies of the scene's allowed (link, other link) pairs, and rigid sphere pairs (whose
+//    distance does not depend on q; rigid_sphere_pairs()). Spheres on one body are never
+//    checked against each other. Self-collision pairs keep the margin too, as obstacles do.
 // The clearance of a configuration is the smallest signed distance (signed_distance.h) over the
 // checked pairs; it keeps the margin when clearance >= margin.
 //
@@ -87,7 +88,7 @@ struct CollisionWorkspace {
   Eigen::Matrix3Xd body_centers;  ///< world centres of the bodies' bounding balls
   struct Candidate {
     double bound;
-    int a, b;  ///< body a and obstacle b (b >= 0), or bodies a and −1 − b
+    int a, b;  ///< body a and obstacle b (b >= 0), or checked_body_pairs()[−1 − b] (a its first)
   };
   std::vector<Candidate> candidates;
   std::vector<double> slack;  ///< per-sphere slack (path check)
@@ -131,6 +132,12 @@ class CollisionChecker {
   const std::vector<std::pair<int, int>>& allowed_body_pairs() const { return allowed_pairs_; }
   /// Body pairs (a < b) that are checked against each other (both have spheres).
   const std::vector<std::pair<int, int>>& checked_body_pairs() const { return self_pairs_; }
+  /// Sphere pairs (indices into spheres()) of checked body pairs that are left out because their
+  /// distance does not depend on q (rigid: both centres on the axes between them, such as two of
+  /// the Panda's link5–link7 pairs, 2.9 and 7.5 mm apart at every q). Such a pair is always or
+  /// never within the margin; it is detected at build time by its distance being equal (1e-12 m)
+  /// at six fixed configurations.
+  const std::vector<std::pair<int, int>>& rigid_sphere_pairs() const { return rigid_pairs_; }
   /// Whether any pair is checked at all (obstacles with spheres, or a self-collision pair).
   bool has_pairs() const;
 
@@ -195,6 +202,10 @@ class CollisionChecker {
   std::vector<std::pair<int, int>> excluded_;
   std::vector<std::pair<int, int>> allowed_pairs_;
   std::vector<std::pair<int, int>> self_pairs_;
+  // The sphere pairs checked for self_pairs_[i]: self_spheres_[self_begin_[i] .. self_begin_[i+1]).
+  std::vector<int> self_begin_;
+  std::vector<std::pair<int, int>> self_spheres_;
+  std::vector<std::pair<int, int>> rigid_pairs_;
   std::vector<char> prismatic_;
 };
 

@@ -74,6 +74,8 @@ class CollisionCheckerBuilder {
                               std::vector<std::pair<int, int>>* allowed_bodies);
   // The body pairs checked for self-collision and the allowed list the answer reports.
   static void PairBodies(std::vector<std::pair<int, int>> allowed, CollisionChecker* c);
+  // The sphere pairs of each checked body pair, less the rigid ones (distance independent of q).
+  static void PairSpheres(CollisionChecker* c);
 };
 
 Status CollisionCheckerBuilder::SourceSpheres(const Robot& robot, const Scene& scene,
@@ -204,6 +206,57 @@ void CollisionCheckerBuilder::PairBodies(std::vector<std::pair<int, int>> allowe
   }
 }
 
+void CollisionCheckerBuilder::PairSpheres(CollisionChecker* c) {
+  // A pair whose distance is the same at kRigidProbes fixed configurations (within 1e-12 m) is
+  // rigid: its distance is an analytic function of q, so it is constant. Such a pair is either
+  // always or never within the margin, whatever the path (the Panda's link5 and link7 have two,
+  // 2.9 and 7.5 mm apart through joint 6's axis), so it is left out, as MoveIt leaves out link
+  // pairs that always or never collide.
+  constexpr int kRigidProbes = 6;
+  const Robot& robot = *c->robot_;
+  const int n = robot.dof();
+  std::vector<Eigen::Matrix3Xd> probes;
+  BodyKinematics kin;
+  for (int k = 0; k < kRigidProbes; ++k) {
+    Eigen::VectorXd q(n);
+    for (int j = 0; j < n; ++j) {
+      const JointInfo& info = robot.joints()[j];
+      const double lo = std::isfinite(info.lower) ? info.lower : -3.0;
+      const double hi = std::isfinite(info.upper) ? info.upper : 3.0;
+      // Fixed, irrational fractions of the range (the golden ratio's multiples mod 1).
+      const double t = std::fmod(0.5 + 0.6180339887498949 * (k * n + j + 1), 1.0);
+      q[j] = lo + (hi - lo) * t;
+    }
+    robot.ComputeBodyKinematics(q, &kin);
+    Eigen::Matrix3Xd world(3, static_cast<Eigen::Index>(c->spheres_.size()));
+    for (size_t s = 0; s < c->spheres_.size(); ++s) {
+      const RobotSphere& sp = c->spheres_[s];
+      world.col(static_cast<Eigen::Index>(s)) =
+          kin.rotation[sp.body] * sp.center + kin.position.col(sp.body);
+    }
+    probes.push_back(std::move(world));
+  }
+  c->self_begin_.assign(1, 0);
+  for (const auto& [a, b] : c->self_pairs_) {
+    for (int s = c->body_begin_[a]; s < c->body_begin_[a + 1]; ++s) {
+      for (int t = c->body_begin_[b]; t < c->body_begin_[b + 1]; ++t) {
+        double lo = kInf, hi = -kInf;
+        for (const Eigen::Matrix3Xd& w : probes) {
+          const double d = (w.col(s) - w.col(t)).norm();
+          lo = std::min(lo, d);
+          hi = std::max(hi, d);
+        }
+        if (hi - lo <= 1e-12) {
+          c->rigid_pairs_.emplace_back(s, t);
+        } else {
+          c->self_spheres_.emplace_back(s, t);
+        }
+      }
+    }
+    c->self_begin_.push_back(static_cast<int>(c->self_spheres_.size()));
+  }
+}
+
 StatusOr<std::shared_ptr<const CollisionChecker>> CollisionCheckerBuilder::Build(
     RobotPtr robot, const Scene& scene, const SceneLimits& limits) {
   if (!robot) return InvalidArgumentError("robot", "is required");
@@ -224,6 +277,7 @@ StatusOr<std::shared_ptr<const CollisionChecker>> CollisionCheckerBuilder::Build
   std::vector<std::pair<int, int>> allowed;
   GEODESIC_RETURN_IF_ERROR(AllowContacts(scene, c.get(), &allowed));
   PairBodies(std::move(allowed), c.get());
+  PairSpheres(c.get());
   return std::shared_ptr<const CollisionChecker>(std::move(c));
 }
 
@@ -296,11 +350,12 @@ void CollisionChecker::CollectCandidates(double limit, const double* slack,
       if (bound < limit) ws->candidates.push_back({bound, b, static_cast<int>(o)});
     }
   }
-  for (const std::pair<int, int>& p : self_pairs_) {
+  for (int index = 0; index < static_cast<int>(self_pairs_.size()); ++index) {
+    const std::pair<int, int>& p = self_pairs_[index];
     const double bound = (ws->body_centers.col(p.first) - ws->body_centers.col(p.second)).norm() -
                          body_bound_radius_[p.first] - body_bound_radius_[p.second] -
                          body_slack(p.first) - body_slack(p.second);
-    if (bound < limit) ws->candidates.push_back({bound, p.first, -1 - p.second});
+    if (bound < limit) ws->candidates.push_back({bound, p.first, -1 - index});
   }
   std::sort(ws->candidates.begin(), ws->candidates.end(),
             [](const CollisionWorkspace::Candidate& x, const CollisionWorkspace::Candidate& y) {
@@ -350,14 +405,13 @@ Contact CollisionChecker::ClearanceWithSlack(const VectorRef& q, const double* s
         record(d, s, cand.b, -1, normal);
       }
     } else {
-      const int b = -1 - cand.b;
-      ComputeCenters(b, ws);
-      for (int s = body_begin_[a]; s < body_begin_[a + 1]; ++s) {
-        for (int t = body_begin_[b]; t < body_begin_[b + 1]; ++t) {
-          const double d = SphereSphereDistance(ws->centers.col(s), spheres_[s].radius,
-                                                ws->centers.col(t), spheres_[t].radius, &normal);
-          record(d, s, -1, t, normal);
-        }
+      const int index = -1 - cand.b;
+      ComputeCenters(self_pairs_[index].second, ws);
+      for (int k = self_begin_[index]; k < self_begin_[index + 1]; ++k) {
+        const auto [s, t] = self_spheres_[k];
+        const double d = SphereSphereDistance(ws->centers.col(s), spheres_[s].radius,
+                                              ws->centers.col(t), spheres_[t].radius, &normal);
+        record(d, s, -1, t, normal);
       }
     }
   }
@@ -428,18 +482,17 @@ void CollisionChecker::Proximity(const VectorRef& q, double threshold, Collision
         AddSphereGradient(s, c, normal, 1.0, ws->kinematics, out->gradient.col(k));
       }
     } else {
-      const int b = -1 - cand.b;
-      ComputeCenters(b, ws);
-      for (int s = body_begin_[a]; s < body_begin_[a + 1]; ++s) {
-        for (int t = body_begin_[b]; t < body_begin_[b + 1]; ++t) {
-          const Eigen::Vector3d cs = ws->centers.col(s), ct = ws->centers.col(t);
-          const double d =
-              SphereSphereDistance(cs, spheres_[s].radius, ct, spheres_[t].radius, &normal);
-          if (!(d < threshold)) continue;
-          const Eigen::Index k = add({s, -1, t, d});
-          AddSphereGradient(s, cs, normal, 1.0, ws->kinematics, out->gradient.col(k));
-          AddSphereGradient(t, ct, normal, -1.0, ws->kinematics, out->gradient.col(k));
-        }
+      const int index = -1 - cand.b;
+      ComputeCenters(self_pairs_[index].second, ws);
+      for (int p = self_begin_[index]; p < self_begin_[index + 1]; ++p) {
+        const auto [s, t] = self_spheres_[p];
+        const Eigen::Vector3d cs = ws->centers.col(s), ct = ws->centers.col(t);
+        const double d =
+            SphereSphereDistance(cs, spheres_[s].radius, ct, spheres_[t].radius, &normal);
+        if (!(d < threshold)) continue;
+        const Eigen::Index k = add({s, -1, t, d});
+        AddSphereGradient(s, cs, normal, 1.0, ws->kinematics, out->gradient.col(k));
+        AddSphereGradient(t, ct, normal, -1.0, ws->kinematics, out->gradient.col(k));
       }
     }
   }
