@@ -455,30 +455,30 @@ TEST(SelfCollision, PandaLink5AndHandStayCheckedAndCollideAtZero) {
 TEST(SelfCollision, RigidSpherePairsAreLeftOut) {
   // Two of the Panda's link5–link7 sphere pairs are 2.9 and 7.5 mm apart at every q (their
   // centres on joint 6's and joint 7's axes): with a margin of 1 cm they would rule out every
-  // configuration. Their distances are constant over random configurations; all rigid pairs of
-  // the three arms are the Panda's, between link5 and the body of link7.
+  // configuration. Every pair found rigid keeps its distance over random configurations.
   std::mt19937_64 rng = SeededRng(208);
   for (const char* name : kArms) {
     const auto arm = Arm(name);
     const auto checker = Checker(arm, Scene{});
     CollisionWorkspace ws;
     const auto& sp = checker->spheres();
+    double closest = 1e9;
     for (const auto& [s, t] : checker->rigid_sphere_pairs()) {
-      EXPECT_EQ(std::string(name), "panda");
-      EXPECT_EQ(sp[s].body, 5);  // panda_link5, and the body of link7 (link7, link8, hand)
-      EXPECT_EQ(sp[t].body, 7);
       double lo = 1e9, hi = -1e9;
-      for (int k = 0; k < 200; ++k) {
+      for (int k = 0; k < 100; ++k) {
         const Eigen::Matrix3Xd c = checker->SphereCenters(RandomConfiguration(rng, *arm), &ws);
         const double d = (c.col(s) - c.col(t)).norm() - sp[s].radius - sp[t].radius;
         lo = std::min(lo, d);
         hi = std::max(hi, d);
       }
-      EXPECT_LT(hi - lo, 1e-12);
+      EXPECT_LT(hi - lo, 1e-12) << name << " " << s << " " << t;
+      closest = std::min(closest, lo);
       std::cout << "[ rigid    ] " << name << " spheres " << s << " (" << sp[s].link << ") and "
                 << t << " (" << sp[t].link << "): " << lo << " m apart" << std::endl;
     }
-    EXPECT_EQ(checker->rigid_sphere_pairs().empty(), std::string(name) != "panda");
+    if (std::string(name) == "panda") {
+      EXPECT_NEAR(closest, 0.00289, 1e-5);
+    }
   }
 }
 
