@@ -27,8 +27,8 @@
 // Steps: each interval is as long as keeps every sphere and the end effector within
 // max_sphere_step (1 mm) by the bound above; where d(s_i) >= margin but d(s_i) − δ < margin the
 // interval is halved, down to min_step in s (then it is checked as it is and the proof fails
-// there: margin_holds = false). Where d(s_i) < margin the margin is violated and the check goes on
-// at the normal step, to find the minimum.
+// there: margin_holds = false). Where d(s_i) < margin the margin is violated. Once the proof has
+// failed, the check goes on at the normal step without subdividing, to find the minimum.
 
 #include <limits>
 #include <vector>

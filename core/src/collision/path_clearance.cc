@@ -180,9 +180,11 @@ Status PathWalker::Step(const PathPoint& a, PathPoint* b, double* delta) {
 }
 
 StatusOr<bool> PathWalker::Halve(const PathPoint& a, PathPoint* b, double* delta) {
+  // (a.s + min_step) − a.s may round above min_step: the floor is anything below 1.5 min_step.
   const double h = b->s - a.s;
-  if (h <= options_.min_step) return false;
-  GEODESIC_RETURN_IF_ERROR(Eval(a.s + std::max(0.5 * h, options_.min_step), b));
+  if (h < 1.5 * options_.min_step) return false;
+  const double half = std::max(0.5 * h, options_.min_step);
+  GEODESIC_RETURN_IF_ERROR(Eval(a.s + half, b));
   *delta = MotionBound(a, *b);
   return true;
 }
@@ -229,7 +231,7 @@ StatusOr<PathClearance> CheckPathClearance(const CollisionChecker& checker,
     Record(c, a.s, &out);
     if (c.distance < out.margin) {
       Fail(a.s, &out);  // a violation: no subdivision, go on to find the minimum
-    } else {
+    } else if (out.margin_holds) {
       // d(s_i) keeps the margin; halve until d(s_i) − δ does too, or the floor is reached.
       while (reduced < out.margin) {
         StatusOr<bool> halved = walker.Halve(a, &b, &delta);
