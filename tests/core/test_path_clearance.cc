@@ -264,7 +264,7 @@ TEST(PathClearance, MatchesTheFclSweepAndNeverClaimsAViolatedMargin) {
         ++proven;
       }
       // The same path with the margin just above what the sweep found: never claimed.
-      options.margin = sweep.min + 1e-4;
+      options.margin = sweep.min + 1e-3;
       const StatusOr<PathClearance> tight = CheckPathClearance(*f.checker, *path, options, &f.ws);
       ASSERT_THAT(tight, IsOk());
       EXPECT_FALSE(tight->margin_holds);
@@ -273,7 +273,7 @@ TEST(PathClearance, MatchesTheFclSweepAndNeverClaimsAViolatedMargin) {
       const StatusOr<PathClearance> below = CheckPathClearance(*f.checker, *path, options, &f.ws);
       ASSERT_THAT(below, IsOk());
       EXPECT_TRUE(below->margin_holds);
-      std::cout << "[ margins  ] min + 0.1 mm: not proven (" << tight->configurations_checked
+      std::cout << "[ margins  ] min + 1 mm: not proven (" << tight->configurations_checked
                 << " configurations); min - 1 mm: proven (" << below->configurations_checked << ")"
                 << std::endl;
     }

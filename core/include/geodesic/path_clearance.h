@@ -19,6 +19,12 @@
 // checked pair keeps d(s) >= d(s_i) − δ_c (− δ_c' for two spheres) on all of I. The path keeps the
 // margin when, for every interval, every pair has d(s_i) − δ ≥ margin (margin_holds below).
 //
+// Cost: about (sphere motion along the path)/max_sphere_step configurations, plus the halvings
+// near points where d approaches the margin. Where the path grazes the margin tangentially (d
+// within micrometres of it over a stretch), the proof needs intervals with δ below d − margin and
+// can cost 10⁵ configurations or more (capped by max_configurations); an optimizer should keep
+// its node clearance above the margin by the node spacing's δ, so that the proof has room.
+//
 // The one assumption is |q''_j| <= M_j on each interval (q'' bounded by its values at the ends).
 // It holds exactly for the node paths (MakeNodePath: a cubic spline, q'' linear between knots)
 // when the spline's knots are grid points (PathClearanceOptions::knots), and to O(h²) relative
@@ -26,9 +32,10 @@
 //
 // Steps: each interval is as long as keeps every sphere and the end effector within
 // max_sphere_step (1 mm) by the bound above; where d(s_i) >= margin but d(s_i) − δ < margin the
-// interval is halved, down to min_step in s (then it is checked as it is and the proof fails
-// there: margin_holds = false). Where d(s_i) < margin the margin is violated. Once the proof has
-// failed, the check goes on at the normal step without subdividing, to find the minimum.
+// interval is halved, at most max_halvings times and not below min_step in s (then it is checked
+// as it is and the proof fails there: margin_holds = false). Where d(s_i) < margin the margin is
+// violated. Once the proof has failed, the check goes on at the normal step without subdividing, to
+// find the minimum.
 
 #include <limits>
 #include <vector>
@@ -42,8 +49,12 @@ namespace geodesic {
 struct PathClearanceOptions {
   /// Largest motion bound δ of any sphere (and of the end effector) over one interval, metres.
   double max_sphere_step = 1e-3;
-  /// Smallest interval in s that the adaptive subdivision makes.
+  /// Smallest interval in s that the adaptive subdivision makes, and the most halvings of one
+  /// interval (1/1024 of its first length): where neither suffices the proof fails there. The
+  /// halving cap keeps a margin within micrometres of the path's minimum from costing a Zeno
+  /// approach (intervals shrinking towards the point where d reaches the margin).
   double min_step = 1e-7;
+  int max_halvings = 10;
   /// Cap on the configurations checked; past it the check stops (complete = false).
   long max_configurations = 4'000'000;
   /// Values of s that must be grid points (a spline's knots, e.g. k/N for MakeNodePath), in

@@ -233,7 +233,7 @@ StatusOr<PathClearance> CheckPathClearance(const CollisionChecker& checker,
       Fail(a.s, &out);  // a violation: no subdivision, go on to find the minimum
     } else if (out.margin_holds) {
       // d(s_i) keeps the margin; halve until d(s_i) − δ does too, or the floor is reached.
-      while (reduced < out.margin) {
+      for (int halvings = 0; reduced < out.margin && halvings < options.max_halvings; ++halvings) {
         StatusOr<bool> halved = walker.Halve(a, &b, &delta);
         if (!halved.ok()) return halved.status();
         if (!*halved) break;
@@ -279,7 +279,7 @@ StatusOr<FirstContact> FindFirstContact(const CollisionChecker& checker, const G
     GEODESIC_RETURN_IF_ERROR(walker.Step(a, &b, &delta));
     checker.ClearanceWithSlack(a.q, walker.slack().data(), &reduced, nullptr, ws);
     ++out.configurations_checked;
-    while (reduced < margin) {
+    for (int halvings = 0; reduced < margin && halvings < options.max_halvings; ++halvings) {
       StatusOr<bool> halved = walker.Halve(a, &b, &delta);
       if (!halved.ok()) return halved.status();
       if (!*halved) break;
