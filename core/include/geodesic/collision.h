@@ -21,8 +21,10 @@
 // Broad phase: each body's spheres are enclosed in one bounding ball (in the body's frame), and
 // each obstacle in one (precomputed; a half-space is tested exactly). A (body, obstacle) or
 // (body, body) pair whose balls are farther apart than what the query needs (the best distance
-// so far, or the threshold) costs one ball distance and no sphere pair; pairs are visited in
-// increasing order of their ball distance, so the search stops at the first that cannot win.
+// so far, or the threshold) costs one ball distance and no sphere pair. The clearance query
+// evaluates the pair with the smallest ball distance first, then visits only the pairs whose
+// ball distance is below the best so far, in increasing order, and stops at the first that
+// cannot win.
 // Because a signed distance function is 1-Lipschitz, the ball distance is a lower bound on the
 // distance of every sphere it contains.
 
@@ -181,7 +183,7 @@ class CollisionChecker {
   // The world centres of body b's spheres (once per Prepare).
   void ComputeCenters(int b, CollisionWorkspace* ws) const;
   // Fills ws->candidates with every (body, obstacle) and checked (body, body) pair whose ball
-  // bound is below `limit` (each bound lowered by the bodies' largest slack), sorted by bound.
+  // bound is below `limit` (each bound lowered by the bodies' largest slack), unsorted.
   void CollectCandidates(double limit, const double* slack, CollisionWorkspace* ws) const;
   bool Excluded(int sphere, int obstacle) const;
   // ∂d/∂q for a sphere with unit normal n at world centre c, added (times sign) into g.

@@ -357,13 +357,17 @@ void CollisionChecker::CollectCandidates(double limit, const double* slack,
                          body_slack(p.first) - body_slack(p.second);
     if (bound < limit) ws->candidates.push_back({bound, p.first, -1 - index});
   }
-  std::sort(ws->candidates.begin(), ws->candidates.end(),
-            [](const CollisionWorkspace::Candidate& x, const CollisionWorkspace::Candidate& y) {
-              if (x.bound != y.bound) return x.bound < y.bound;
-              if (x.a != y.a) return x.a < y.a;
-              return x.b < y.b;
-            });
 }
+
+namespace {
+
+bool ByBound(const CollisionWorkspace::Candidate& x, const CollisionWorkspace::Candidate& y) {
+  if (x.bound != y.bound) return x.bound < y.bound;
+  if (x.a != y.a) return x.a < y.a;
+  return x.b < y.b;
+}
+
+}  // namespace
 
 Contact CollisionChecker::ClearanceWithSlack(const VectorRef& q, const double* slack,
                                              double* min_slackened, Contact* slack_contact,
@@ -392,9 +396,8 @@ Contact CollisionChecker::ClearanceWithSlack(const VectorRef& q, const double* s
       if (slack_contact != nullptr) *slack_contact = c;
     }
   };
-  for (const CollisionWorkspace::Candidate& cand : ws->candidates) {
-    // Candidates are sorted by bound: none after this one can beat either minimum.
-    if (cand.bound >= best.distance && cand.bound >= best_slack) break;
+  // Every sphere pair of one candidate.
+  const auto narrow = [&](const CollisionWorkspace::Candidate& cand) {
     const int a = cand.a;
     ComputeCenters(a, ws);
     if (cand.b >= 0) {
@@ -404,16 +407,33 @@ Contact CollisionChecker::ClearanceWithSlack(const VectorRef& q, const double* s
         const double d = SphereObstacleDistance(ws->centers.col(s), spheres_[s].radius, g, &normal);
         record(d, s, cand.b, -1, normal);
       }
-    } else {
-      const int index = -1 - cand.b;
-      ComputeCenters(self_pairs_[index].second, ws);
-      for (int k = self_begin_[index]; k < self_begin_[index + 1]; ++k) {
-        const auto [s, t] = self_spheres_[k];
-        const double d = SphereSphereDistance(ws->centers.col(s), spheres_[s].radius,
-                                              ws->centers.col(t), spheres_[t].radius, &normal);
-        record(d, s, -1, t, normal);
-      }
+      return;
     }
+    const int index = -1 - cand.b;
+    ComputeCenters(self_pairs_[index].second, ws);
+    for (int k = self_begin_[index]; k < self_begin_[index + 1]; ++k) {
+      const auto [s, t] = self_spheres_[k];
+      const double d = SphereSphereDistance(ws->centers.col(s), spheres_[s].radius,
+                                            ws->centers.col(t), spheres_[t].radius, &normal);
+      record(d, s, -1, t, normal);
+    }
+  };
+  // The candidate with the smallest bound first: its exact distance is what the others must
+  // beat, so only those with a lower bound are sorted and visited, nearest first.
+  std::vector<CollisionWorkspace::Candidate>& cands = ws->candidates;
+  if (cands.empty()) {
+    if (min_slackened != nullptr) *min_slackened = best_slack;
+    return best;
+  }
+  std::iter_swap(cands.begin(), std::min_element(cands.begin(), cands.end(), ByBound));
+  narrow(cands.front());
+  const auto end = std::partition(cands.begin() + 1, cands.end(), [&](const auto& c) {
+    return c.bound < best.distance || c.bound < best_slack;
+  });
+  std::sort(cands.begin() + 1, end, ByBound);
+  for (auto it = cands.begin() + 1; it != end; ++it) {
+    if (it->bound >= best.distance && it->bound >= best_slack) break;
+    narrow(*it);
   }
   if (min_slackened != nullptr) *min_slackened = best_slack;
   return best;

@@ -36,7 +36,7 @@ class PathWalker {
   // q, q', q'' at s (clamped to [0, 1]). Errors on non-finite values.
   Status Eval(double s, PathPoint* p) const;
   // δ of every sphere over [a.s, b.s] into slack(); returns the largest, the end effector's
-  // included.
+  // included. Needs Reach(a) (Step calls it).
   double MotionBound(const PathPoint& a, const PathPoint& b);
   // The first interval end after a: as long as keeps every δ <= max_sphere_step (evaluating the
   // path there), short of the next knot and 1. Errors from Eval.
@@ -46,10 +46,14 @@ class PathWalker {
 
  private:
   double NextKnot(double s) const;
-  // Speed bound Σ_j |q'_j|·r_j of a point at world position c on body `body`, at a.
-  double PointRate(const Eigen::Vector3d& c, int body, const Eigen::VectorXd& dq) const;
-  // δ of a point at world position c (|c − body origin| = in_body) on body `body`.
-  double PointBound(const Eigen::Vector3d& c, int body, double in_body) const;
+  // |c − o_j| at a for every sphere and the end effector (point index spheres().size()) into
+  // reach_, once per interval start (Step calls it; MotionBound reuses it).
+  void Reach(const PathPoint& a);
+  int Body(int point) const;
+  // Speed bound Σ_j |q'_j|·|c − o_j| of point `point` (a sphere or the end effector) at a.
+  double PointRate(int point, const Eigen::VectorXd& dq) const;
+  // δ of point `point` (|c − body origin| = in_body) over the interval.
+  double PointBound(int point, double in_body) const;
 
   const CollisionChecker& checker_;
   const Robot& robot_;
@@ -64,7 +68,7 @@ class PathWalker {
   BodyKinematics kin_;           // at the interval's start
   Eigen::VectorXd travel_;       // Δq_j of the interval
   Eigen::VectorXd suffix_;       // S_k = Σ_{i=k+1}^{n−1} ℓ_i
-  Eigen::VectorXd e_;            // scratch of PointBound
+  Eigen::MatrixXd reach_;        // n × (spheres + 1): |c − o_j| at the interval's start
   std::vector<double> slack_;
 };
 
@@ -89,7 +93,7 @@ Status PathWalker::Init() {
   slack_.assign(checker_.spheres().size(), 0.0);
   travel_.resize(n);
   suffix_.resize(n);
-  e_.resize(n);
+  reach_.setZero(n, static_cast<Eigen::Index>(checker_.spheres().size()) + 1);
   return OkStatus();
 }
 
@@ -111,23 +115,44 @@ double PathWalker::NextKnot(double s) const {
   return it == knots_.end() ? 1.0 : std::min(1.0, *it);
 }
 
-double PathWalker::PointRate(const Eigen::Vector3d& c, int body, const Eigen::VectorXd& dq) const {
+int PathWalker::Body(int point) const {
+  const std::vector<RobotSphere>& spheres = checker_.spheres();
+  return point < static_cast<int>(spheres.size()) ? spheres[point].body : robot_.dof();
+}
+
+void PathWalker::Reach(const PathPoint& a) {
+  robot_.ComputeBodyKinematics(a.q, &kin_);
+  const std::vector<RobotSphere>& spheres = checker_.spheres();
+  const auto fill = [&](int point, const Eigen::Vector3d& c) {
+    for (int j = 0; j < Body(point); ++j) {
+      reach_(j, point) = (c - kin_.position.col(j + 1)).norm();
+    }
+  };
+  for (size_t s = 0; s < spheres.size(); ++s) {
+    const RobotSphere& sp = spheres[s];
+    fill(static_cast<int>(s), kin_.rotation[sp.body] * sp.center + kin_.position.col(sp.body));
+  }
+  fill(static_cast<int>(spheres.size()), robot_.EndEffectorPosition(a.q));
+}
+
+double PathWalker::PointRate(int point, const Eigen::VectorXd& dq) const {
   double v = 0.0;
-  for (int j = 0; j < body; ++j) {
-    v += std::abs(dq[j]) * (prismatic_[j] ? 1.0 : (c - kin_.position.col(j + 1)).norm());
+  for (int j = 0; j < Body(point); ++j) {
+    v += std::abs(dq[j]) * (prismatic_[j] ? 1.0 : reach_(j, point));
   }
   return v;
 }
 
-double PathWalker::PointBound(const Eigen::Vector3d& c, int body, double in_body) const {
+double PathWalker::PointBound(int point, double in_body) const {
+  const int body = Body(point);
   if (body == 0) return 0.0;
   // e_k = Δq_k·L_k with L_k = |c|_body + Σ_{i=k+1}^{B−1} ℓ_i; then the suffix sums E_j.
   double e_suffix = 0.0, delta = 0.0;
   for (int j = body - 1; j >= 0; --j) {
-    const double r = prismatic_[j] ? 1.0 : (c - kin_.position.col(j + 1)).norm() + e_suffix;
+    const double r = prismatic_[j] ? 1.0 : reach_(j, point) + e_suffix;
     delta += travel_[j] * r;
-    const double reach = in_body + suffix_[j] - suffix_[body - 1];
-    e_suffix += travel_[j] * (prismatic_[j] ? 1.0 : reach);
+    const double chain = in_body + suffix_[j] - suffix_[body - 1];
+    e_suffix += travel_[j] * (prismatic_[j] ? 1.0 : chain);
   }
   return delta;
 }
@@ -146,29 +171,22 @@ double PathWalker::MotionBound(const PathPoint& a, const PathPoint& b) {
     const double ell = ell0_[i] + (prismatic_[i] ? std::abs(a.q[i]) + travel_[i] : 0.0);
     suffix_[k] = suffix_[k + 1] + ell;
   }
-  robot_.ComputeBodyKinematics(a.q, &kin_);
   double worst = 0.0;
-  const std::vector<RobotSphere>& spheres = checker_.spheres();
-  for (size_t s = 0; s < spheres.size(); ++s) {
-    const RobotSphere& sp = spheres[s];
-    const Eigen::Vector3d c = kin_.rotation[sp.body] * sp.center + kin_.position.col(sp.body);
-    slack_[s] = PointBound(c, sp.body, in_body_[s]);
+  const int spheres = static_cast<int>(checker_.spheres().size());
+  for (int s = 0; s < spheres; ++s) {
+    slack_[s] = PointBound(s, in_body_[s]);
     worst = std::max(worst, slack_[s]);
   }
-  const Eigen::Vector3d ee = robot_.EndEffectorPosition(a.q);
-  return std::max(worst, PointBound(ee, n, ee_in_body_));
+  return std::max(worst, PointBound(spheres, ee_in_body_));
 }
 
 Status PathWalker::Step(const PathPoint& a, PathPoint* b, double* delta) {
   const double target = options_.max_sphere_step;
   const double end = NextKnot(a.s);
   // First guess from the speeds at a.
-  robot_.ComputeBodyKinematics(a.q, &kin_);
-  double rate = PointRate(robot_.EndEffectorPosition(a.q), robot_.dof(), a.dq);
-  for (const RobotSphere& sp : checker_.spheres()) {
-    const Eigen::Vector3d c = kin_.rotation[sp.body] * sp.center + kin_.position.col(sp.body);
-    rate = std::max(rate, PointRate(c, sp.body, a.dq));
-  }
+  Reach(a);
+  double rate = 0.0;
+  for (int p = 0; p < reach_.cols(); ++p) rate = std::max(rate, PointRate(p, a.dq));
   double h = rate > 0.0 ? target / rate : end - a.s;
   h = std::clamp(h, std::min(options_.min_step, end - a.s), end - a.s);
   for (int tries = 0;; ++tries) {
