@@ -13,6 +13,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/collision_test_util.h"
 #include "core/scene_json.h"
 #include "core/test_util.h"
 #include "geodesic/collision.h"
@@ -26,6 +27,7 @@ namespace {
 
 using testing::IsErrorWithField;
 using testing::IsOk;
+using testing::RandomInLimits;
 using testing::SeededRng;
 
 // FCL's objects for the scene's obstacles (half-spaces: their plane, for signedDistance).
@@ -183,15 +185,6 @@ GeometricPathPtr Line(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int no
     knots->push_back(t);
   }
   return *MakeNodePath(q);
-}
-
-Eigen::VectorXd RandomInLimits(std::mt19937_64& rng, const Robot& robot) {
-  Eigen::VectorXd q(robot.dof());
-  for (int j = 0; j < robot.dof(); ++j) {
-    q[j] = std::uniform_real_distribution<double>(robot.joints()[j].lower,
-                                                  robot.joints()[j].upper)(rng);
-  }
-  return q;
 }
 
 struct Fixture {

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "common/format.h"
+#include "core/collision_test_util.h"
 #include "core/scene_json.h"
 #include "core/test_util.h"
 #include "geodesic/collision.h"
@@ -23,20 +24,11 @@ namespace {
 using ::testing::HasSubstr;
 using testing::IsErrorWithField;
 using testing::IsOk;
+using testing::RandomInLimits;
 using testing::SeededRng;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Uniform within the joint limits.
-Eigen::VectorXd RandomInLimits(std::mt19937_64& rng, const Robot& robot) {
-  Eigen::VectorXd q(robot.dof());
-  for (int j = 0; j < robot.dof(); ++j) {
-    q[j] = std::uniform_real_distribution<double>(robot.joints()[j].lower,
-                                                  robot.joints()[j].upper)(rng);
-  }
-  return q;
-}
 
 Scene OneOfEach() {
   Scene s;

@@ -186,6 +186,11 @@ class CollisionChecker {
   // bound is below `limit` (each bound lowered by the bodies' largest slack), unsorted.
   void CollectCandidates(double limit, const double* slack, CollisionWorkspace* ws) const;
   bool Excluded(int sphere, int obstacle) const;
+  // Calls visit(sphere, obstacle or −1, other sphere or −1, distance, ∂d/∂c of `sphere`) for
+  // every sphere pair of one candidate (defined in checker.cc, its only user).
+  template <typename F>
+  void ForEachPair(const CollisionWorkspace::Candidate& cand, CollisionWorkspace* ws,
+                   F&& visit) const;
   // ∂d/∂q for a sphere with unit normal n at world centre c, added (times sign) into g.
   void AddSphereGradient(int sphere, const Eigen::Vector3d& c, const Eigen::Vector3d& n,
                          double sign, const BodyKinematics& kin,
@@ -211,11 +216,12 @@ class CollisionChecker {
   std::vector<char> prismatic_;
 };
 
-/// How DeriveAllowedBodyPairs samples.
+/// How DeriveAllowedBodyPairs samples: `samples` configurations uniform within the joint limits
+/// ([−π, π] for joints without finite limits), from splitmix64 seeded with `seed` (the same
+/// stream on every platform).
 struct AllowedPairOptions {
-  int samples = 10000;          ///< configurations, uniform within the joint limits
-  unsigned long long seed = 1;  ///< of the generator (splitmix64; reproducible everywhere)
-  /// Range of joints without finite limits (continuous joints): [−π, π].
+  int samples = 10000;
+  unsigned long long seed = 1;
 };
 
 /// One non-adjacent body pair of the derivation: how often its spheres overlapped.

@@ -369,6 +369,31 @@ bool ByBound(const CollisionWorkspace::Candidate& x, const CollisionWorkspace::C
 
 }  // namespace
 
+template <typename F>
+void CollisionChecker::ForEachPair(const CollisionWorkspace::Candidate& cand,
+                                   CollisionWorkspace* ws, F&& visit) const {
+  const int a = cand.a;
+  ComputeCenters(a, ws);
+  Eigen::Vector3d normal;
+  if (cand.b >= 0) {
+    const ObstacleGeometry& g = geometry_[cand.b];
+    for (int s = body_begin_[a]; s < body_begin_[a + 1]; ++s) {
+      if (Excluded(s, cand.b)) continue;
+      const double d = SphereObstacleDistance(ws->centers.col(s), spheres_[s].radius, g, &normal);
+      visit(s, cand.b, -1, d, normal);
+    }
+    return;
+  }
+  const int index = -1 - cand.b;
+  ComputeCenters(self_pairs_[index].second, ws);
+  for (int k = self_begin_[index]; k < self_begin_[index + 1]; ++k) {
+    const auto [s, t] = self_spheres_[k];
+    const double d = SphereSphereDistance(ws->centers.col(s), spheres_[s].radius,
+                                          ws->centers.col(t), spheres_[t].radius, &normal);
+    visit(s, -1, t, d, normal);
+  }
+}
+
 Contact CollisionChecker::ClearanceWithSlack(const VectorRef& q, const double* slack,
                                              double* min_slackened, Contact* slack_contact,
                                              CollisionWorkspace* ws) const {
@@ -376,7 +401,6 @@ Contact CollisionChecker::ClearanceWithSlack(const VectorRef& q, const double* s
   CollectCandidates(kInf, slack, ws);
   Contact best;
   double best_slack = kInf;
-  Eigen::Vector3d normal;
   // Records pair (s, obstacle o or sphere t) with distance d and normal n at centre c.
   const auto record = [&](double d, int s, int o, int t, const Eigen::Vector3d& n) {
     const double reduced = slack == nullptr ? d : d - slack[s] - (t >= 0 ? slack[t] : 0.0);
@@ -396,27 +420,10 @@ Contact CollisionChecker::ClearanceWithSlack(const VectorRef& q, const double* s
       if (slack_contact != nullptr) *slack_contact = c;
     }
   };
-  // Every sphere pair of one candidate.
   const auto narrow = [&](const CollisionWorkspace::Candidate& cand) {
-    const int a = cand.a;
-    ComputeCenters(a, ws);
-    if (cand.b >= 0) {
-      const ObstacleGeometry& g = geometry_[cand.b];
-      for (int s = body_begin_[a]; s < body_begin_[a + 1]; ++s) {
-        if (Excluded(s, cand.b)) continue;
-        const double d = SphereObstacleDistance(ws->centers.col(s), spheres_[s].radius, g, &normal);
-        record(d, s, cand.b, -1, normal);
-      }
-      return;
-    }
-    const int index = -1 - cand.b;
-    ComputeCenters(self_pairs_[index].second, ws);
-    for (int k = self_begin_[index]; k < self_begin_[index + 1]; ++k) {
-      const auto [s, t] = self_spheres_[k];
-      const double d = SphereSphereDistance(ws->centers.col(s), spheres_[s].radius,
-                                            ws->centers.col(t), spheres_[t].radius, &normal);
-      record(d, s, -1, t, normal);
-    }
+    ForEachPair(cand, ws, [&](int s, int o, int t, double d, const Eigen::Vector3d& n) {
+      record(d, s, o, t, n);
+    });
   };
   // The candidate with the smallest bound first: its exact distance is what the others must
   // beat, so only those with a lower bound are sorted and visited, nearest first.
@@ -487,34 +494,15 @@ void CollisionChecker::Proximity(const VectorRef& q, double threshold, Collision
     out->gradient.col(k).setZero();
     return k;
   };
-  Eigen::Vector3d normal;
   for (const CollisionWorkspace::Candidate& cand : ws->candidates) {
-    const int a = cand.a;
-    ComputeCenters(a, ws);
-    if (cand.b >= 0) {
-      const ObstacleGeometry& g = geometry_[cand.b];
-      for (int s = body_begin_[a]; s < body_begin_[a + 1]; ++s) {
-        if (Excluded(s, cand.b)) continue;
-        const Eigen::Vector3d c = ws->centers.col(s);
-        const double d = SphereObstacleDistance(c, spheres_[s].radius, g, &normal);
-        if (!(d < threshold)) continue;
-        const Eigen::Index k = add({s, cand.b, -1, d});
-        AddSphereGradient(s, c, normal, 1.0, ws->kinematics, out->gradient.col(k));
+    ForEachPair(cand, ws, [&](int s, int o, int t, double d, const Eigen::Vector3d& n) {
+      if (!(d < threshold)) return;
+      const Eigen::Index k = add({s, o, t, d});
+      AddSphereGradient(s, ws->centers.col(s), n, 1.0, ws->kinematics, out->gradient.col(k));
+      if (t >= 0) {
+        AddSphereGradient(t, ws->centers.col(t), n, -1.0, ws->kinematics, out->gradient.col(k));
       }
-    } else {
-      const int index = -1 - cand.b;
-      ComputeCenters(self_pairs_[index].second, ws);
-      for (int p = self_begin_[index]; p < self_begin_[index + 1]; ++p) {
-        const auto [s, t] = self_spheres_[p];
-        const Eigen::Vector3d cs = ws->centers.col(s), ct = ws->centers.col(t);
-        const double d =
-            SphereSphereDistance(cs, spheres_[s].radius, ct, spheres_[t].radius, &normal);
-        if (!(d < threshold)) continue;
-        const Eigen::Index k = add({s, -1, t, d});
-        AddSphereGradient(s, cs, normal, 1.0, ws->kinematics, out->gradient.col(k));
-        AddSphereGradient(t, ct, normal, -1.0, ws->kinematics, out->gradient.col(k));
-      }
-    }
+    });
   }
 }
 
