@@ -58,7 +58,9 @@ struct UrdfOptions {
   /// Non-empty: these spheres (link frames) replace the URDF's.
   std::vector<CollisionSphere> collision_spheres;
   /// Pairs of links whose bodies' spheres are never checked against each other (besides
-  /// adjacent bodies): the built-in arms' derived lists. Each link must be on the model.
+  /// adjacent bodies): the built-in arms' derived lists. Each link must be on the model. A URDF
+  /// sent by a client gets none (adjacent bodies only; no sampling per parse): a request allows
+  /// further pairs with scene.allowed (see core/robots/collision/SOURCES.md).
   std::vector<std::pair<std::string, std::string>> allowed_collision_links;
 };
 
