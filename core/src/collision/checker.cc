@@ -495,12 +495,13 @@ void CollisionChecker::Proximity(const VectorRef& q, double threshold, Collision
     return k;
   };
   for (const CollisionWorkspace::Candidate& cand : ws->candidates) {
-    ForEachPair(cand, ws, [&](int s, int o, int t, double d, const Eigen::Vector3d& n) {
+    ForEachPair(cand, ws, [&](int s, int o, int t, double d, const Eigen::Vector3d& normal) {
       if (!(d < threshold)) return;
       const Eigen::Index k = add({s, o, t, d});
-      AddSphereGradient(s, ws->centers.col(s), n, 1.0, ws->kinematics, out->gradient.col(k));
+      AddSphereGradient(s, ws->centers.col(s), normal, 1.0, ws->kinematics, out->gradient.col(k));
       if (t >= 0) {
-        AddSphereGradient(t, ws->centers.col(t), n, -1.0, ws->kinematics, out->gradient.col(k));
+        AddSphereGradient(t, ws->centers.col(t), normal, -1.0, ws->kinematics,
+                          out->gradient.col(k));
       }
     });
   }
