@@ -497,8 +497,8 @@ std::vector<Eigen::Vector3d> SpatialArm::ChainPoints(const VectorRef& q) const {
   Forward(q, false, &ws);
   std::vector<Eigen::Vector3d> points;
   points.reserve(static_cast<size_t>(dof()) + 2);
-  points.push_back(Eigen::Vector3d::Zero());
-  for (int i = 0; i < dof(); ++i) points.push_back(ws.pos.col(i));
+  points.emplace_back(Eigen::Vector3d::Zero());
+  for (int i = 0; i < dof(); ++i) points.emplace_back(ws.pos.col(i));
   points.push_back(ws.pe);
   return points;
 }

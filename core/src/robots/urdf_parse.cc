@@ -275,7 +275,7 @@ Status ValidateInertial(const urdf::Link& link) {
     return OkStatus();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(i, Eigen::EigenvaluesOnly);
-  const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
+  const Eigen::Vector3d& ev = eig.eigenvalues();  // ascending
   const double tol = 1e-9 * std::max(ev.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
   if (ev[0] < -tol) {
     return UrdfError(who + ": inertia tensor is not positive semidefinite (principal moments " +
