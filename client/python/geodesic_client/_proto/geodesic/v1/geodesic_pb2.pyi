@@ -74,6 +74,16 @@ class ActiveConstraint(_message.Message):
     t1: float
     def __init__(self, s0: _Optional[float] = ..., s1: _Optional[float] = ..., t0: _Optional[float] = ..., t1: _Optional[float] = ..., kind: _Optional[_Union[ConstraintKind, str]] = ..., joint: _Optional[int] = ...) -> None: ...
 
+class AllowedContact(_message.Message):
+    __slots__ = ["link", "obstacle_id", "other_link"]
+    LINK_FIELD_NUMBER: _ClassVar[int]
+    OBSTACLE_ID_FIELD_NUMBER: _ClassVar[int]
+    OTHER_LINK_FIELD_NUMBER: _ClassVar[int]
+    link: str
+    obstacle_id: str
+    other_link: str
+    def __init__(self, link: _Optional[str] = ..., obstacle_id: _Optional[str] = ..., other_link: _Optional[str] = ...) -> None: ...
+
 class Baseline(_message.Message):
     __slots__ = ["ee_path", "energy", "length", "path"]
     EE_PATH_FIELD_NUMBER: _ClassVar[int]
@@ -152,6 +162,26 @@ class BatchSummary(_message.Message):
     server_seconds: float
     def __init__(self, items_total: _Optional[int] = ..., items_converged: _Optional[int] = ..., items_not_converged: _Optional[int] = ..., items_failed: _Optional[int] = ..., max_parallelism: _Optional[int] = ..., server_seconds: _Optional[float] = ...) -> None: ...
 
+class BoxShape(_message.Message):
+    __slots__ = ["center", "half_extents", "orientation"]
+    CENTER_FIELD_NUMBER: _ClassVar[int]
+    HALF_EXTENTS_FIELD_NUMBER: _ClassVar[int]
+    ORIENTATION_FIELD_NUMBER: _ClassVar[int]
+    center: Point3
+    half_extents: _containers.RepeatedScalarFieldContainer[float]
+    orientation: Quaternion
+    def __init__(self, center: _Optional[_Union[Point3, _Mapping]] = ..., orientation: _Optional[_Union[Quaternion, _Mapping]] = ..., half_extents: _Optional[_Iterable[float]] = ...) -> None: ...
+
+class CapsuleShape(_message.Message):
+    __slots__ = ["a", "b", "radius"]
+    A_FIELD_NUMBER: _ClassVar[int]
+    B_FIELD_NUMBER: _ClassVar[int]
+    RADIUS_FIELD_NUMBER: _ClassVar[int]
+    a: Point3
+    b: Point3
+    radius: float
+    def __init__(self, a: _Optional[_Union[Point3, _Mapping]] = ..., b: _Optional[_Union[Point3, _Mapping]] = ..., radius: _Optional[float] = ...) -> None: ...
+
 class ChainInfo(_message.Message):
     __slots__ = ["base_link", "dof", "end_effector_link", "joints", "locked_joints", "robot"]
     BASE_LINK_FIELD_NUMBER: _ClassVar[int]
@@ -167,6 +197,48 @@ class ChainInfo(_message.Message):
     locked_joints: _containers.RepeatedScalarFieldContainer[str]
     robot: str
     def __init__(self, robot: _Optional[str] = ..., dof: _Optional[int] = ..., joints: _Optional[_Iterable[_Union[Joint, _Mapping]]] = ..., base_link: _Optional[str] = ..., end_effector_link: _Optional[str] = ..., locked_joints: _Optional[_Iterable[str]] = ...) -> None: ...
+
+class Clearance(_message.Message):
+    __slots__ = ["configurations_checked", "link", "margin", "margin_holds", "max_sphere_step", "min_distance", "obstacle_id", "other_link", "other_point", "other_sphere", "point", "s", "sphere", "t"]
+    CONFIGURATIONS_CHECKED_FIELD_NUMBER: _ClassVar[int]
+    LINK_FIELD_NUMBER: _ClassVar[int]
+    MARGIN_FIELD_NUMBER: _ClassVar[int]
+    MARGIN_HOLDS_FIELD_NUMBER: _ClassVar[int]
+    MAX_SPHERE_STEP_FIELD_NUMBER: _ClassVar[int]
+    MIN_DISTANCE_FIELD_NUMBER: _ClassVar[int]
+    OBSTACLE_ID_FIELD_NUMBER: _ClassVar[int]
+    OTHER_LINK_FIELD_NUMBER: _ClassVar[int]
+    OTHER_POINT_FIELD_NUMBER: _ClassVar[int]
+    OTHER_SPHERE_FIELD_NUMBER: _ClassVar[int]
+    POINT_FIELD_NUMBER: _ClassVar[int]
+    SPHERE_FIELD_NUMBER: _ClassVar[int]
+    S_FIELD_NUMBER: _ClassVar[int]
+    T_FIELD_NUMBER: _ClassVar[int]
+    configurations_checked: int
+    link: str
+    margin: float
+    margin_holds: bool
+    max_sphere_step: float
+    min_distance: float
+    obstacle_id: str
+    other_link: str
+    other_point: Point3
+    other_sphere: int
+    point: Point3
+    s: float
+    sphere: int
+    t: float
+    def __init__(self, min_distance: _Optional[float] = ..., t: _Optional[float] = ..., s: _Optional[float] = ..., link: _Optional[str] = ..., sphere: _Optional[int] = ..., obstacle_id: _Optional[str] = ..., other_link: _Optional[str] = ..., other_sphere: _Optional[int] = ..., point: _Optional[_Union[Point3, _Mapping]] = ..., other_point: _Optional[_Union[Point3, _Mapping]] = ..., margin: _Optional[float] = ..., margin_holds: bool = ..., configurations_checked: _Optional[int] = ..., max_sphere_step: _Optional[float] = ...) -> None: ...
+
+class CollisionSphere(_message.Message):
+    __slots__ = ["center", "link", "radius"]
+    CENTER_FIELD_NUMBER: _ClassVar[int]
+    LINK_FIELD_NUMBER: _ClassVar[int]
+    RADIUS_FIELD_NUMBER: _ClassVar[int]
+    center: Point3
+    link: str
+    radius: float
+    def __init__(self, link: _Optional[str] = ..., center: _Optional[_Union[Point3, _Mapping]] = ..., radius: _Optional[float] = ...) -> None: ...
 
 class Configuration(_message.Message):
     __slots__ = ["q"]
@@ -235,6 +307,14 @@ class FoundGeodesic(_message.Message):
     verified: bool
     wrap: _containers.RepeatedScalarFieldContainer[int]
     def __init__(self, length: _Optional[float] = ..., wrap: _Optional[_Iterable[int]] = ..., v0: _Optional[_Iterable[float]] = ..., verified: bool = ..., endpoint_residual: _Optional[float] = ..., start: _Optional[str] = ...) -> None: ...
+
+class HalfSpaceShape(_message.Message):
+    __slots__ = ["normal", "point"]
+    NORMAL_FIELD_NUMBER: _ClassVar[int]
+    POINT_FIELD_NUMBER: _ClassVar[int]
+    normal: Point3
+    point: Point3
+    def __init__(self, point: _Optional[_Union[Point3, _Mapping]] = ..., normal: _Optional[_Union[Point3, _Mapping]] = ...) -> None: ...
 
 class ItemError(_message.Message):
     __slots__ = ["code", "field", "message"]
@@ -306,6 +386,20 @@ class Metric(_message.Message):
     rho: float
     def __init__(self, kind: _Optional[_Union[MetricKind, str]] = ..., c: _Optional[float] = ..., d: _Optional[float] = ..., rho: _Optional[float] = ..., armature: _Optional[_Iterable[float]] = ...) -> None: ...
 
+class Obstacle(_message.Message):
+    __slots__ = ["box", "capsule", "half_space", "id", "sphere"]
+    BOX_FIELD_NUMBER: _ClassVar[int]
+    CAPSULE_FIELD_NUMBER: _ClassVar[int]
+    HALF_SPACE_FIELD_NUMBER: _ClassVar[int]
+    ID_FIELD_NUMBER: _ClassVar[int]
+    SPHERE_FIELD_NUMBER: _ClassVar[int]
+    box: BoxShape
+    capsule: CapsuleShape
+    half_space: HalfSpaceShape
+    id: str
+    sphere: SphereShape
+    def __init__(self, id: _Optional[str] = ..., sphere: _Optional[_Union[SphereShape, _Mapping]] = ..., box: _Optional[_Union[BoxShape, _Mapping]] = ..., capsule: _Optional[_Union[CapsuleShape, _Mapping]] = ..., half_space: _Optional[_Union[HalfSpaceShape, _Mapping]] = ...) -> None: ...
+
 class PhasePlane(_message.Message):
     __slots__ = ["controllable_limit", "grid_s", "s", "sdot", "velocity_limit"]
     CONTROLLABLE_LIMIT_FIELD_NUMBER: _ClassVar[int]
@@ -364,6 +458,14 @@ class Point3(_message.Message):
     z: float
     def __init__(self, x: _Optional[float] = ..., y: _Optional[float] = ..., z: _Optional[float] = ...) -> None: ...
 
+class Pose(_message.Message):
+    __slots__ = ["orientation", "position"]
+    ORIENTATION_FIELD_NUMBER: _ClassVar[int]
+    POSITION_FIELD_NUMBER: _ClassVar[int]
+    orientation: Quaternion
+    position: Point3
+    def __init__(self, position: _Optional[_Union[Point3, _Mapping]] = ..., orientation: _Optional[_Union[Quaternion, _Mapping]] = ...) -> None: ...
+
 class Progress(_message.Message):
     __slots__ = ["elapsed_seconds", "inf_du", "inf_pr", "iteration", "objective"]
     ELAPSED_SECONDS_FIELD_NUMBER: _ClassVar[int]
@@ -378,6 +480,18 @@ class Progress(_message.Message):
     objective: float
     def __init__(self, iteration: _Optional[int] = ..., objective: _Optional[float] = ..., inf_pr: _Optional[float] = ..., inf_du: _Optional[float] = ..., elapsed_seconds: _Optional[float] = ...) -> None: ...
 
+class Quaternion(_message.Message):
+    __slots__ = ["w", "x", "y", "z"]
+    W_FIELD_NUMBER: _ClassVar[int]
+    X_FIELD_NUMBER: _ClassVar[int]
+    Y_FIELD_NUMBER: _ClassVar[int]
+    Z_FIELD_NUMBER: _ClassVar[int]
+    w: float
+    x: float
+    y: float
+    z: float
+    def __init__(self, w: _Optional[float] = ..., x: _Optional[float] = ..., y: _Optional[float] = ..., z: _Optional[float] = ...) -> None: ...
+
 class Robot(_message.Message):
     __slots__ = ["builtin_name", "planar", "urdf"]
     BUILTIN_NAME_FIELD_NUMBER: _ClassVar[int]
@@ -387,6 +501,44 @@ class Robot(_message.Message):
     planar: PlanarChain
     urdf: UrdfModel
     def __init__(self, builtin_name: _Optional[str] = ..., planar: _Optional[_Union[PlanarChain, _Mapping]] = ..., urdf: _Optional[_Union[UrdfModel, _Mapping]] = ...) -> None: ...
+
+class RobotGeometry(_message.Message):
+    __slots__ = ["planar_link_radii", "spheres"]
+    PLANAR_LINK_RADII_FIELD_NUMBER: _ClassVar[int]
+    SPHERES_FIELD_NUMBER: _ClassVar[int]
+    planar_link_radii: _containers.RepeatedScalarFieldContainer[float]
+    spheres: _containers.RepeatedCompositeFieldContainer[CollisionSphere]
+    def __init__(self, spheres: _Optional[_Iterable[_Union[CollisionSphere, _Mapping]]] = ..., planar_link_radii: _Optional[_Iterable[float]] = ...) -> None: ...
+
+class RobotGeometryInfo(_message.Message):
+    __slots__ = ["allowed_body_pairs", "bodies", "self_collision", "spheres"]
+    class BodyPair(_message.Message):
+        __slots__ = ["a", "b"]
+        A_FIELD_NUMBER: _ClassVar[int]
+        B_FIELD_NUMBER: _ClassVar[int]
+        a: int
+        b: int
+        def __init__(self, a: _Optional[int] = ..., b: _Optional[int] = ...) -> None: ...
+    class Sphere(_message.Message):
+        __slots__ = ["body", "center", "link", "radius"]
+        BODY_FIELD_NUMBER: _ClassVar[int]
+        CENTER_FIELD_NUMBER: _ClassVar[int]
+        LINK_FIELD_NUMBER: _ClassVar[int]
+        RADIUS_FIELD_NUMBER: _ClassVar[int]
+        body: int
+        center: Point3
+        link: str
+        radius: float
+        def __init__(self, link: _Optional[str] = ..., body: _Optional[int] = ..., center: _Optional[_Union[Point3, _Mapping]] = ..., radius: _Optional[float] = ...) -> None: ...
+    ALLOWED_BODY_PAIRS_FIELD_NUMBER: _ClassVar[int]
+    BODIES_FIELD_NUMBER: _ClassVar[int]
+    SELF_COLLISION_FIELD_NUMBER: _ClassVar[int]
+    SPHERES_FIELD_NUMBER: _ClassVar[int]
+    allowed_body_pairs: _containers.RepeatedCompositeFieldContainer[RobotGeometryInfo.BodyPair]
+    bodies: _containers.RepeatedScalarFieldContainer[str]
+    self_collision: bool
+    spheres: _containers.RepeatedCompositeFieldContainer[RobotGeometryInfo.Sphere]
+    def __init__(self, bodies: _Optional[_Iterable[str]] = ..., spheres: _Optional[_Iterable[_Union[RobotGeometryInfo.Sphere, _Mapping]]] = ..., allowed_body_pairs: _Optional[_Iterable[_Union[RobotGeometryInfo.BodyPair, _Mapping]]] = ..., self_collision: bool = ...) -> None: ...
 
 class RobotInfo(_message.Message):
     __slots__ = ["chain", "description", "dof", "name", "planar"]
@@ -403,7 +555,8 @@ class RobotInfo(_message.Message):
     def __init__(self, name: _Optional[str] = ..., description: _Optional[str] = ..., dof: _Optional[int] = ..., planar: _Optional[_Union[PlanarChain, _Mapping]] = ..., chain: _Optional[_Union[ChainInfo, _Mapping]] = ...) -> None: ...
 
 class Sample(_message.Message):
-    __slots__ = ["chain_points", "ee", "q", "qd", "qdd", "speed_sq", "t"]
+    __slots__ = ["body_poses", "chain_points", "ee", "q", "qd", "qdd", "speed_sq", "t"]
+    BODY_POSES_FIELD_NUMBER: _ClassVar[int]
     CHAIN_POINTS_FIELD_NUMBER: _ClassVar[int]
     EE_FIELD_NUMBER: _ClassVar[int]
     QDD_FIELD_NUMBER: _ClassVar[int]
@@ -411,6 +564,7 @@ class Sample(_message.Message):
     Q_FIELD_NUMBER: _ClassVar[int]
     SPEED_SQ_FIELD_NUMBER: _ClassVar[int]
     T_FIELD_NUMBER: _ClassVar[int]
+    body_poses: _containers.RepeatedCompositeFieldContainer[Pose]
     chain_points: _containers.RepeatedCompositeFieldContainer[Point3]
     ee: Point3
     q: _containers.RepeatedScalarFieldContainer[float]
@@ -418,7 +572,7 @@ class Sample(_message.Message):
     qdd: _containers.RepeatedScalarFieldContainer[float]
     speed_sq: float
     t: float
-    def __init__(self, t: _Optional[float] = ..., q: _Optional[_Iterable[float]] = ..., qd: _Optional[_Iterable[float]] = ..., qdd: _Optional[_Iterable[float]] = ..., ee: _Optional[_Union[Point3, _Mapping]] = ..., speed_sq: _Optional[float] = ..., chain_points: _Optional[_Iterable[_Union[Point3, _Mapping]]] = ...) -> None: ...
+    def __init__(self, t: _Optional[float] = ..., q: _Optional[_Iterable[float]] = ..., qd: _Optional[_Iterable[float]] = ..., qdd: _Optional[_Iterable[float]] = ..., ee: _Optional[_Union[Point3, _Mapping]] = ..., speed_sq: _Optional[float] = ..., chain_points: _Optional[_Iterable[_Union[Point3, _Mapping]]] = ..., body_poses: _Optional[_Iterable[_Union[Pose, _Mapping]]] = ...) -> None: ...
 
 class SampleBatch(_message.Message):
     __slots__ = ["first_index", "samples"]
@@ -429,14 +583,30 @@ class SampleBatch(_message.Message):
     def __init__(self, first_index: _Optional[int] = ..., samples: _Optional[_Iterable[_Union[Sample, _Mapping]]] = ...) -> None: ...
 
 class Sampling(_message.Message):
-    __slots__ = ["count", "include_chain_points", "step"]
+    __slots__ = ["count", "include_body_poses", "include_chain_points", "step"]
     COUNT_FIELD_NUMBER: _ClassVar[int]
+    INCLUDE_BODY_POSES_FIELD_NUMBER: _ClassVar[int]
     INCLUDE_CHAIN_POINTS_FIELD_NUMBER: _ClassVar[int]
     STEP_FIELD_NUMBER: _ClassVar[int]
     count: int
+    include_body_poses: bool
     include_chain_points: bool
     step: float
-    def __init__(self, count: _Optional[int] = ..., step: _Optional[float] = ..., include_chain_points: bool = ...) -> None: ...
+    def __init__(self, count: _Optional[int] = ..., step: _Optional[float] = ..., include_chain_points: bool = ..., include_body_poses: bool = ...) -> None: ...
+
+class Scene(_message.Message):
+    __slots__ = ["allowed", "disable_self_collision", "margin", "obstacles", "robot_geometry"]
+    ALLOWED_FIELD_NUMBER: _ClassVar[int]
+    DISABLE_SELF_COLLISION_FIELD_NUMBER: _ClassVar[int]
+    MARGIN_FIELD_NUMBER: _ClassVar[int]
+    OBSTACLES_FIELD_NUMBER: _ClassVar[int]
+    ROBOT_GEOMETRY_FIELD_NUMBER: _ClassVar[int]
+    allowed: _containers.RepeatedCompositeFieldContainer[AllowedContact]
+    disable_self_collision: bool
+    margin: float
+    obstacles: _containers.RepeatedCompositeFieldContainer[Obstacle]
+    robot_geometry: RobotGeometry
+    def __init__(self, obstacles: _Optional[_Iterable[_Union[Obstacle, _Mapping]]] = ..., margin: _Optional[float] = ..., robot_geometry: _Optional[_Union[RobotGeometry, _Mapping]] = ..., disable_self_collision: bool = ..., allowed: _Optional[_Iterable[_Union[AllowedContact, _Mapping]]] = ...) -> None: ...
 
 class SearchReport(_message.Message):
     __slots__ = ["bound_factor", "geodesics", "geodesics_found", "images_excluded", "images_searched", "missed_lower_bound", "mode", "note", "polished", "seed", "starts"]
@@ -613,6 +783,14 @@ class SolveTwoPointResponse(_message.Message):
     samples: SampleBatch
     summary: TwoPointSummary
     def __init__(self, progress: _Optional[_Union[Progress, _Mapping]] = ..., samples: _Optional[_Union[SampleBatch, _Mapping]] = ..., summary: _Optional[_Union[TwoPointSummary, _Mapping]] = ...) -> None: ...
+
+class SphereShape(_message.Message):
+    __slots__ = ["center", "radius"]
+    CENTER_FIELD_NUMBER: _ClassVar[int]
+    RADIUS_FIELD_NUMBER: _ClassVar[int]
+    center: Point3
+    radius: float
+    def __init__(self, center: _Optional[_Union[Point3, _Mapping]] = ..., radius: _Optional[float] = ...) -> None: ...
 
 class TimeLaw(_message.Message):
     __slots__ = ["active", "duration", "grid_intervals", "jerk_slowdown", "law", "max_acceleration", "max_jerk", "max_velocity", "message", "optimal_duration", "outcome", "peak_acceleration_joint", "peak_acceleration_ratio", "peak_jerk_joint", "peak_jerk_ratio", "peak_velocity_joint", "peak_velocity_ratio", "phase_plane"]
