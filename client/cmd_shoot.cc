@@ -143,7 +143,8 @@ RequestResult ShootOnce(const ShootFlags& f, const v1::ShootRequest& request,
     std::cerr << "warning: plot without baseline (the metric is singular on the chord)\n";
   }
   const int figures = WriteFigures(f.figures, trajectory, "Initial-value geodesic: " + query, query,
-                                   f.connection, stub, request.robot(), request.metric());
+                                   f.connection, stub, request.robot(), request.metric(),
+                                   ShootViewAnswer(summary, request.metric(), trajectory));
   if (figures != kExitOk) result.exit_code = figures;
   return result;
 }
@@ -173,7 +174,7 @@ int RunShoot(const ShootFlags& f) {
   if (app.count("--min-rcond")) request.set_min_rcond(f.min_rcond);
   if (app.count("--max-steps")) request.set_max_steps(f.max_steps);
   request.set_batch_size(f.batch_size);
-  request.set_include_baseline(!f.figures.plot.empty());
+  request.set_include_baseline(f.figures.DrawBaseline());
   request.set_baseline_kind(f.baseline.ToProto());
   std::optional<v1::TimeOptimal> time_optimal;
   if (!BuildTimeOptimal(f.time_optimal, f.model, app, &time_optimal, &error)) {

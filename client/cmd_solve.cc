@@ -180,8 +180,9 @@ RequestResult SolveOnce(const SolveFlags& f, const v1::SolveTwoPointRequest& req
               << (summary.message().empty() ? "" : ": " + summary.message())
               << "; the path is not a geodesic (exit code " << kExitNotConverged << ")\n";
   }
-  const int figures = WriteFigures(f.figures, trajectory, "Two-point geodesic: " + query, query,
-                                   f.connection, stub, request.robot(), request.metric());
+  const int figures =
+      WriteFigures(f.figures, trajectory, "Two-point geodesic: " + query, query, f.connection, stub,
+                   request.robot(), request.metric(), SolveViewAnswer(summary, request.metric()));
   if (figures != kExitOk) result.exit_code = figures;
   return result;
 }

@@ -20,6 +20,7 @@ void AddBatchCommand(CLI::App* parent, CommandAction* run);
 void AddMetricCommand(CLI::App* parent, CommandAction* run);
 void AddRobotsCommand(CLI::App* parent, CommandAction* run);
 void AddHealthCommand(CLI::App* parent, CommandAction* run);
+void AddViewCommand(CLI::App* parent, CommandAction* run);
 
 /// What one request ended with, for --repeat reporting.
 struct RequestResult {

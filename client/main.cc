@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   AddMetricCommand(&app, &run);
   AddRobotsCommand(&app, &run);
   AddHealthCommand(&app, &run);
+  AddViewCommand(&app, &run);
 
   try {
     app.parse(argc, argv);

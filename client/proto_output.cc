@@ -18,6 +18,13 @@ void AppendSamples(const geodesic::v1::SampleBatch& batch, Trajectory* trajector
     if (s.has_ee()) p.ee = {s.ee().x(), s.ee().y(), s.ee().z()};
     p.speed = std::sqrt(s.speed_sq());
     for (const geodesic::v1::Point3& c : s.chain_points()) p.chain.push_back({c.x(), c.y(), c.z()});
+    for (const geodesic::v1::Pose& b : s.body_poses()) {
+      // An unset orientation is the identity.
+      const geodesic::v1::Quaternion& r = b.orientation();
+      const bool rotated = b.has_orientation();
+      p.body_poses.push_back({b.position().x(), b.position().y(), b.position().z(),
+                              rotated ? r.w() : 1.0, r.x(), r.y(), r.z()});
+    }
     if (trajectory->points.empty()) trajectory->dof = static_cast<int>(p.q.size());
     trajectory->points.push_back(std::move(p));
   }

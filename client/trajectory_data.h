@@ -20,6 +20,10 @@ struct TrajectoryPoint {
   /// The arm's stick figure at q (base, joint origins, end effector last), m; empty unless the
   /// request asked for it (Sampling.include_chain_points).
   std::vector<std::array<double, 3>> chain;
+  /// Where each body of the robot's collision geometry is at q (RobotGeometryInfo.bodies, base
+  /// first): position x, y, z (m), then orientation w, x, y, z; empty unless the request asked
+  /// for it (Sampling.include_body_poses).
+  std::vector<std::array<double, 7>> body_poses;
 
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 };

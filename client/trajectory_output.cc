@@ -15,6 +15,7 @@ void FigureFlags::Add(CLI::App* app, const std::string& plot_help) {
   app->add_option("--plot", plot, plot_help);
   app->add_option("--animate", animate, kAnimateFlagHelp);
   AddSurfaceOption(app, "--plot-surface", true, &plot_surface);
+  app->add_option("--view", view, kViewFlagHelp);
 }
 
 void WriteTrajectoryOutput(OutputFormat format, const Trajectory& trajectory,
@@ -41,8 +42,8 @@ void WriteTrajectoryOutput(OutputFormat format, const Trajectory& trajectory,
 
 int WriteFigures(const FigureFlags& figures, const Trajectory& trajectory, const std::string& title,
                  const std::string& query, const ConnectionOptions& connection,
-                 v1::GeodesicService::Stub& stub, const v1::Robot& robot,
-                 const v1::Metric& metric) {
+                 v1::GeodesicService::Stub& stub, const v1::Robot& robot, const v1::Metric& metric,
+                 const ViewAnswer& answer) {
   if (trajectory.points.empty()) return kExitOk;
   const bool table = connection.format == OutputFormat::kTable;
   int code = kExitOk;
@@ -64,6 +65,10 @@ int WriteFigures(const FigureFlags& figures, const Trajectory& trajectory, const
     const int surface = PlotSurface(connection, stub, robot, metric, trajectory, {},
                                     "Riemannian surface (Fig. 5): " + query, figures.plot_surface);
     if (surface != kExitOk) code = surface;
+  }
+  if (!figures.view.empty() &&
+      !WriteViewAndReport(trajectory, answer, figures.view, table, std::cout, std::cerr)) {
+    code = kExitOutputError;
   }
   return code;
 }

@@ -3,6 +3,11 @@ add_executable(client_test_svg_figures test_svg_figures.cc)
 target_link_libraries(client_test_svg_figures PRIVATE geodesic_cli_format geodesic_warnings
                       GTest::gtest GTest::gtest_main)
 gtest_discover_tests(client_test_svg_figures TEST_PREFIX "client." DISCOVERY_TIMEOUT 60)
+# The 3-D view's page writer and scene files on their own (no server, no browser).
+add_executable(client_test_view_page test_view_page.cc)
+target_link_libraries(client_test_view_page PRIVATE geodesic_cli_view geodesic_warnings
+                      GTest::gtest GTest::gtest_main)
+gtest_discover_tests(client_test_view_page TEST_PREFIX "client." DISCOVERY_TIMEOUT 60)
 
 # End-to-end tests of the CLI against real geodesic_server processes on loopback.
 
