@@ -190,6 +190,74 @@ class PaperCases(WithServer):
             self.assertAlmostEqual(d[i, j], single.length, delta=1e-9)
 
 
+class View(WithServer):
+    """result.view() writes the CLI's --view page: the same template, three.js and viewer
+    (byte for byte outside the page's JSON), and the same data to the last bit."""
+
+    DATA = re.compile(r'(<script type="application/json" id="geodesic-view-data">)(.*?)'
+                      r'(</script>)', re.S)
+
+    def assertSamePage(self, cli_page, py_page):
+        with open(cli_page, encoding="utf-8") as f:
+            a = f.read()
+        with open(py_page, encoding="utf-8") as f:
+            b = f.read()
+        self.assertEqual(self.DATA.sub(r"\1\3", a), self.DATA.sub(r"\1\3", b))
+        worst = self.compare(json.loads(self.DATA.search(a).group(2)),
+                             json.loads(self.DATA.search(b).group(2)), "data")
+        self.assertEqual(worst, 0.0)  # the same answer (the server is deterministic), same digits
+        return worst
+
+    def compare(self, a, b, where):
+        """The worst relative difference of two JSON values that must agree in all else."""
+        if isinstance(a, (int, float)) and not isinstance(a, bool):
+            self.assertIsInstance(b, (int, float), where)
+            return abs(a - b) / max(1.0, abs(a))
+        self.assertEqual(type(a), type(b), where)
+        if isinstance(a, dict):
+            self.assertEqual(list(a), list(b), where)
+            return max([self.compare(a[k], b[k], where + "." + k) for k in a] or [0.0])
+        if isinstance(a, list):
+            self.assertEqual(len(a), len(b), where)
+            return max([self.compare(x, y, "%s[%d]" % (where, i))
+                        for i, (x, y) in enumerate(zip(a, b))] or [0.0])
+        self.assertEqual(a, b, where)
+        return 0.0
+
+    def test_shoot_view_is_the_clis_page(self):
+        robot, metric, q0, qd0, t_final = PAPER["a"]
+        with tempfile.TemporaryDirectory() as d:
+            cli_page, py_page = os.path.join(d, "cli.html"), os.path.join(d, "py.html")
+            cli("shoot", "--example", "a", "--view", cli_page, "--server", self.server.address)
+            shot = self.client.shoot(robot, metric, q0, qd0, t_final=t_final,
+                                     include_baseline=True, chain_points=True)
+            self.assertEqual(shot.trajectory.chain.shape, (101, 3, 3))
+            self.assertEqual(shot.view(py_page), py_page)
+            worst = self.assertSamePage(cli_page, py_page)
+            print("  shoot view: max relative difference to the CLI's page %.3g" % worst)
+
+    def test_solve_view_is_the_clis_page(self):
+        request = json.loads(cli("solve", "--example", "c", "--print-request"))
+        robot, _, q0, _, _ = PAPER["c"]
+        m = request["metric"]
+        with tempfile.TemporaryDirectory() as d:
+            cli_page, py_page = os.path.join(d, "cli.html"), os.path.join(d, "py.html")
+            cli("solve", "--example", "c", "--view", cli_page, "--server", self.server.address)
+            path = self.client.solve(robot, gc.Metric("combined", c=m["c"], d=m["d"]), q0,
+                                     request["q1"], duration=request["timeScaling"]["duration"],
+                                     chain_points=True)
+            path.view(py_page)
+            worst = self.assertSamePage(cli_page, py_page)
+            print("  solve view: max relative difference to the CLI's page %.3g" % worst)
+
+    def test_view_needs_chain_points(self):
+        robot, metric, q0, qd0, t_final = PAPER["b"]
+        shot = self.client.shoot(robot, metric, q0, qd0, samples=5)
+        self.assertIsNone(shot.trajectory.chain)
+        with self.assertRaisesRegex(ValueError, "chain_points=True"):
+            shot.view(os.path.join(tempfile.gettempdir(), "never-written.html"))
+
+
 class Errors(WithServer):
     def assertField(self, error_type, field, call):
         with self.assertRaises(error_type) as caught:

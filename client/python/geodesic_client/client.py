@@ -37,8 +37,10 @@ def _floats(values: Iterable[float]) -> List[float]:
     return [float(v) for v in np.ravel(np.asarray(values, dtype=float))]
 
 
-def _sampling(samples: int, step: Optional[float]) -> pb.Sampling:
-    return pb.Sampling(step=step) if step is not None else pb.Sampling(count=samples)
+def _sampling(samples: int, step: Optional[float], chain_points: bool = False) -> pb.Sampling:
+    out = pb.Sampling(step=step) if step is not None else pb.Sampling(count=samples)
+    out.include_chain_points = chain_points
+    return out
 
 
 def _time_scaling(duration: Optional[float], metric_speed: Optional[float],
@@ -196,7 +198,7 @@ class GeodesicClient:
               max_steps: Optional[int] = None, min_rcond: Optional[float] = None,
               include_baseline: bool = False, duration: Optional[float] = None,
               metric_speed: Optional[float] = None, time_optimal: Optional[TimeOptimal] = None,
-              batch_size: int = 0, timeout: Optional[float] = None,
+              batch_size: int = 0, chain_points: bool = False, timeout: Optional[float] = None,
               cancel: Optional[threading.Event] = None) -> ShootResult:
         """The initial-value geodesic from (q0, qd0) over [0, t_final] (the Shoot RPC).
 
@@ -212,12 +214,14 @@ class GeodesicClient:
             include_baseline: also compute joint interpolation to the last sample.
             duration / metric_speed / time_optimal: retime the traced path (at most one).
             batch_size: samples per streamed message (0: server default).
+            chain_points: also return every sample's chain points (trajectory.chain), which
+                result.view() draws.
             timeout: deadline of the call, s (default: the client's).
             cancel: setting this event cancels the call (CancelledError).
         """
         request = pb.ShootRequest(
             robot=robot_proto(robot), metric=metric_proto(metric), q0=_floats(q0),
-            qd0=_floats(qd0), t_final=t_final, sampling=_sampling(samples, step),
+            qd0=_floats(qd0), t_final=t_final, sampling=_sampling(samples, step, chain_points),
             include_baseline=include_baseline, batch_size=batch_size)
         for name, value in (("rtol", rtol), ("atol", atol), ("max_steps", max_steps),
                             ("min_rcond", min_rcond)):
@@ -236,7 +240,7 @@ class GeodesicClient:
                 summary.append(m.summary)
 
         self._stream(self._stub.Shoot, request, timeout, cancel, on_message)
-        return ShootResult.build(samples_out, _last(summary, "Shoot"))
+        return ShootResult.build(samples_out, _last(summary, "Shoot"), request)
 
     def solve(self, robot: RobotSpec, metric: MetricSpec, q0: Vector, q1: Vector, *,
               nodes: int = 64, lower: Optional[Vector] = None, upper: Optional[Vector] = None,
@@ -246,7 +250,7 @@ class GeodesicClient:
               step: Optional[float] = None, duration: Optional[float] = None,
               metric_speed: Optional[float] = None, time_optimal: Optional[TimeOptimal] = None,
               progress: Optional[Callable[[Progress], None]] = None, batch_size: int = 0,
-              timeout: Optional[float] = None,
+              chain_points: bool = False, timeout: Optional[float] = None,
               cancel: Optional[threading.Event] = None) -> SolveResult:
         """The two-point geodesic from q0 to q1 (the SolveTwoPoint RPC).
 
@@ -262,12 +266,13 @@ class GeodesicClient:
             duration / metric_speed / time_optimal: time scaling (default duration 1 s).
             progress: called with each Progress (one per Newton or Ipopt iteration) while the
                 server iterates; raising from it cancels the call and propagates.
-            batch_size, timeout, cancel: as in :meth:`shoot`.
+            batch_size, chain_points, timeout, cancel: as in :meth:`shoot`.
         """
         request = pb.SolveTwoPointRequest(
             robot=robot_proto(robot), metric=metric_proto(metric), q0=_floats(q0),
             q1=_floats(q1), nodes=nodes, options=solve_options_proto(options),
-            sampling=_sampling(samples, step), report_progress=progress is not None,
+            sampling=_sampling(samples, step, chain_points),
+            report_progress=progress is not None,
             batch_size=batch_size)
         limits = _limits(lower, upper)
         if limits is not None:
@@ -293,7 +298,8 @@ class GeodesicClient:
                 summary.append(m.summary)
 
         self._stream(self._stub.SolveTwoPoint, request, timeout, cancel, on_message)
-        return SolveResult.build(samples_out, _last(summary, "SolveTwoPoint"), iterations)
+        return SolveResult.build(samples_out, _last(summary, "SolveTwoPoint"), iterations,
+                                 request)
 
     def solve_batch(self, robot: RobotSpec, metric: MetricSpec,
                     configurations: Sequence[Vector], *,
@@ -320,7 +326,7 @@ class GeodesicClient:
             samples / step: sample each item's trajectory (None: lengths only);
             duration / metric_speed / time_optimal: its time scaling.
             on_items: called as items complete: (items, items_done, items_total).
-            batch_size, timeout, cancel: as in :meth:`shoot`. A cancelled or timed-out batch
+            batch_size, chain_points, timeout, cancel: as in :meth:`shoot`. A cancelled or timed-out batch
                 raises; the items that completed were handed to on_items.
         """
         configs = np.asarray(configurations, dtype=float)

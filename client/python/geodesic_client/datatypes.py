@@ -204,7 +204,13 @@ def time_optimal_proto(t: TimeOptimal) -> pb.TimeOptimal:
 
 @dataclasses.dataclass
 class Trajectory:
-    """Sampled trajectory: t (n,), q, qd, qdd (n × dof), ee (n × 3, m), speed_sq (n,)."""
+    """Sampled trajectory: t (n,), q, qd, qdd (n × dof), ee (n × 3, m), speed_sq (n,).
+
+    chain (n × points × 3, m): the arm's stick figure at every sample (base, joint origins, end
+    effector), when asked for (chain_points=True), else None. body_poses (n × bodies × 7): each
+    body's position (m) and orientation quaternion (w, x, y, z) when the server sent them, else
+    None.
+    """
 
     t: np.ndarray
     q: np.ndarray
@@ -212,6 +218,8 @@ class Trajectory:
     qdd: np.ndarray
     ee: np.ndarray
     speed_sq: np.ndarray
+    chain: Optional[np.ndarray] = None
+    body_poses: Optional[np.ndarray] = None
 
     def __len__(self) -> int:
         return len(self.t)
@@ -237,7 +245,24 @@ class Trajectory:
             t=np.array([s.t for s in samples], dtype=float),
             q=matrix("q"), qd=matrix("qd"), qdd=matrix("qdd"),
             ee=np.array([[s.ee.x, s.ee.y, s.ee.z] for s in samples], dtype=float).reshape(n, 3),
-            speed_sq=np.array([s.speed_sq for s in samples], dtype=float))
+            speed_sq=np.array([s.speed_sq for s in samples], dtype=float),
+            chain=_per_sample(samples, "chain_points", lambda p: (p.x, p.y, p.z)),
+            body_poses=_per_sample(samples, "body_poses", _pose))
+
+
+def _pose(p: pb.Pose) -> Tuple[float, ...]:
+    """Position, then the orientation (w, x, y, z); an unset orientation is the identity."""
+    r = p.orientation
+    w = r.w if p.HasField("orientation") else 1.0
+    return (p.position.x, p.position.y, p.position.z, w, r.x, r.y, r.z)
+
+
+def _per_sample(samples, field: str, row) -> Optional[np.ndarray]:
+    """(n × m × width) of a repeated message field that every sample fills, else None."""
+    lists = [getattr(s, field) for s in samples]
+    if not lists or any(len(x) == 0 or len(x) != len(lists[0]) for x in lists):
+        return None
+    return np.array([[row(p) for p in x] for x in lists], dtype=float)
 
 
 @dataclasses.dataclass
@@ -320,7 +345,8 @@ class ShootResult:
 
     outcome: "COMPLETED", "SINGULARITY", "STEP_LIMIT", "NUMERICAL_FAILURE", ...; t_reached: last
     trusted time, s; the integrator's step counts and timings; baseline (with
-    include_baseline); chain; summary: the full proto ShootSummary (time law and all).
+    include_baseline); chain; summary: the full proto ShootSummary (time law and all);
+    request: the ShootRequest sent.
     """
 
     trajectory: Trajectory
@@ -335,18 +361,31 @@ class ShootResult:
     baseline: Optional[Baseline]
     chain: Chain
     summary: pb.ShootSummary
+    request: Optional[pb.ShootRequest] = None
 
     @property
     def completed(self) -> bool:
         return self.outcome == "COMPLETED"
 
+    def view(self, path: str, *, scene: Optional[pb.Scene] = None,
+             geometry: Optional[pb.RobotGeometryInfo] = None,
+             clearance: Optional[pb.Clearance] = None) -> str:
+        """Writes the interactive 3-D view to path (one HTML file, the page of the CLI's
+        ``shoot --view``); returns path. Needs chain points: shoot(..., chain_points=True)
+        (and include_baseline=True for the baseline's trace). The scene's obstacles, the
+        geometry's spheres (at the samples' body poses) and the clearance are drawn when given.
+        """
+        from geodesic_client import view
+        return view.write_page(path, view.shoot_page_data(self, scene, geometry, clearance))
+
     @staticmethod
-    def build(samples, s: pb.ShootSummary) -> "ShootResult":
+    def build(samples, s: pb.ShootSummary,
+              request: Optional[pb.ShootRequest] = None) -> "ShootResult":
         return ShootResult(
             Trajectory.from_samples(samples, s.chain.dof),
             _outcome(pb.ShootOutcome, s.outcome, "SHOOT_OUTCOME_"), s.message, s.t_reached,
             s.steps, s.rejected_steps, s.metric_evaluations, s.solve_seconds, s.server_seconds,
-            Baseline.from_proto(s.baseline), Chain.from_proto(s.chain), s)
+            Baseline.from_proto(s.baseline), Chain.from_proto(s.chain), s, request)
 
 
 @dataclasses.dataclass
@@ -357,7 +396,7 @@ class SolveResult:
     ∫√(q'ᵀgq')ds and energy ½∫q'ᵀgq'ds over s in [0, 1]; endpoint_residual (NaN when the polish
     did not run); v0 = dq/ds at s = 0; q1_target = q1 + 2πk with k = wrap; duration, s;
     progress: the iterations streamed (with report_progress); summary: the full proto
-    TwoPointSummary (search report, timings, time law).
+    TwoPointSummary (search report, timings, time law); request: the SolveTwoPointRequest sent.
     """
 
     trajectory: Trajectory
@@ -381,13 +420,25 @@ class SolveResult:
     chain: Chain
     progress: List[Progress]
     summary: pb.TwoPointSummary
+    request: Optional[pb.SolveTwoPointRequest] = None
 
     @property
     def converged(self) -> bool:
         return self.outcome == "CONVERGED"
 
+    def view(self, path: str, *, scene: Optional[pb.Scene] = None,
+             geometry: Optional[pb.RobotGeometryInfo] = None,
+             clearance: Optional[pb.Clearance] = None) -> str:
+        """Writes the interactive 3-D view to path (the page of the CLI's ``solve --view``);
+        returns path. Needs chain points: solve(..., chain_points=True). Scene, geometry and
+        clearance as in ShootResult.view.
+        """
+        from geodesic_client import view
+        return view.write_page(path, view.solve_page_data(self, scene, geometry, clearance))
+
     @staticmethod
-    def build(samples, s: pb.TwoPointSummary, progress: List[Progress]) -> "SolveResult":
+    def build(samples, s: pb.TwoPointSummary, progress: List[Progress],
+              request: Optional[pb.SolveTwoPointRequest] = None) -> "SolveResult":
         return SolveResult(
             Trajectory.from_samples(samples, s.chain.dof),
             _outcome(pb.TwoPointOutcome, s.outcome, "TWO_POINT_OUTCOME_"), s.message, s.solver,
@@ -395,7 +446,7 @@ class SolveResult:
             np.array(s.v0, dtype=float), np.array(s.q1_target, dtype=float),
             np.array(s.wrap, dtype=np.int64), s.polished, s.polish_succeeded, s.constrained,
             s.duration, s.nodes, Baseline.from_proto(s.baseline), Chain.from_proto(s.chain),
-            progress, s)
+            progress, s, request)
 
 
 @dataclasses.dataclass
