@@ -46,6 +46,14 @@ add_test(NAME client.figures_in_chromium
                  $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
 set_tests_properties(client.figures_in_chromium PROPERTIES TIMEOUT 600 LABELS client
                      SKIP_RETURN_CODE 77)
+# The 3-D view (--view, geodesic view) made by the real CLI, driven in headless Chromium over the
+# DevTools protocol (WebGL on SwiftShader): offline, no console errors, pixels where the page's
+# projection says, the JSON equal to the CSV, obstacles, spheres, play, the page's size.
+add_test(NAME client.view_in_chromium
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/view_in_chromium_test.py
+                 $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
+set_tests_properties(client.view_in_chromium PROPERTIES TIMEOUT 600 LABELS client
+                     SKIP_RETURN_CODE 77)
 # The Riemannian surface (Fig. 5): the embedding on closed-form metrics and fed by an in-process
 # server.
 add_executable(client_test_surface_embedding test_surface_embedding.cc)
