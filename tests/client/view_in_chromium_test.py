@@ -21,8 +21,9 @@ Usage: view_in_chromium_test.py GEODESIC_CLI GEODESIC_SERVER [unittest args]
   - play advances time at the trajectory's own rate and loops;
   - a 401-sample Panda answer's page stays below PAGE_LIMIT bytes.
 
-Needs Debian's chromium, python3-pil and python3-numpy (.ci/deps.sh); without chromium the test
-is skipped (exit code 77, CTest's SKIP).
+Also `geodesic view`'s errors: a bad scene file (exit 2, the field named), a server error (3), an
+unwritable output (6). Needs Debian's chromium, python3-pil and python3-numpy (.ci/deps.sh);
+without chromium the browser part is skipped (exit code 77, CTest's SKIP) after the rest ran.
 """
 import csv
 import io
@@ -101,6 +102,53 @@ def distance_to_segments(xs, ys, segments):
     return best
 
 
+class ViewCommand(unittest.TestCase):
+    """`geodesic view` and --view refusing what they cannot draw (no browser needed)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.server = Server()
+        cls.dir = tempfile.TemporaryDirectory(prefix="view_errors_")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.stop()
+        cls.dir.cleanup()
+
+    def run_cli(self, *args):
+        return subprocess.run([CLI, *args, "--server", self.server.address], capture_output=True,
+                              text=True, timeout=120)
+
+    def test_bad_scene_file_is_a_usage_error_naming_the_field(self):
+        path = os.path.join(self.dir.name, "bad.json")
+        with open(path, "w") as f:
+            json.dump({"obstacles": [{"id": "shelf", "box": {"half_extents": [0.1, -0.2, 0.3]}}]},
+                      f)
+        r = self.run_cli("view", "--robot", "panda", "--q", PANDA_Q, "--scene", path, "--out",
+                         os.path.join(self.dir.name, "never.html"))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("bad.json: obstacles[0].box.half_extents[1] = -0.2: must be finite and > 0",
+                      r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.dir.name, "never.html")))
+
+    def test_server_error_and_unwritable_output(self):
+        out = os.path.join(self.dir.name, "v.html")
+        r = self.run_cli("view", "--robot", "panda", "--q", "0,0", "--out", out)
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertIn("INVALID_ARGUMENT", r.stderr)
+        r = self.run_cli("view", "--robot", "panda", "--q", PANDA_Q, "--out",
+                         "/nonexistent-dir/v.html")
+        self.assertEqual(r.returncode, 6, r.stderr)
+        self.assertIn("cannot write /nonexistent-dir/v.html", r.stderr)
+        r = self.run_cli("shoot", "--example", "a", "--view", "/nonexistent-dir/v.html")
+        self.assertEqual(r.returncode, 6, r.stderr)
+        r = subprocess.run([CLI, "view", "--robot", "panda", "--q", PANDA_Q], capture_output=True,
+                           text=True, timeout=60)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("--out", r.stderr)
+
+
+@unittest.skipIf(CHROMIUM is None, "chromium is not installed")
 class View(unittest.TestCase):
     """One server, one browser, the pages made once."""
 
@@ -137,11 +185,12 @@ class View(unittest.TestCase):
         assert r.returncode == 0, "%s\n%s\n%s" % (args, r.stdout[-2000:], r.stderr[-2000:])
         return r.stdout
 
-    def open(self, name, path=None):
-        """The page in a tab, drawn and ready (one tab per page, reused)."""
+    def open(self, name, path=None, fragment="#test"):
+        """The page in a tab, drawn and ready (one tab per name, reused); #test: the fixed
+        800 × 560 canvas."""
         if name not in self.pages:
             t0 = time.monotonic()
-            page = self.browser.open("file://" + (path or self.path(name)) + "#test")
+            page = self.browser.open("file://" + (path or self.path(name)) + fragment)
             page.evaluate(READY)
             page.ready_seconds = time.monotonic() - t0
             self.pages[name] = page
@@ -363,6 +412,43 @@ class View(unittest.TestCase):
         for wall, t in seen[:wrapped[0]]:
             self.assertLessEqual(t, wall + 0.15)
 
+    def mouse(self, page, kind, x, y, **extra):
+        rect = page.evaluate("geodesicView.canvasRect()")
+        page.send("Input.dispatchMouseEvent", dict(type=kind, x=rect["x"] + x, y=rect["y"] + y,
+                                                   **extra))
+
+    def test_orbit_zoom_and_reset(self):
+        page = self.open("scene")
+        probe = "const v = geodesicView; return [v.project([0.5, 0.3, 0.4]), " \
+                "v.pixelRadius([0.5, 0.3, 0.4], 0.1)];"
+        (p0, r0) = self.js(page, probe)
+        self.mouse(page, "mousePressed", 400, 280, button="left", buttons=1, clickCount=1)
+        for x in (430, 460, 490):
+            self.mouse(page, "mouseMoved", x, 300, button="left", buttons=1)
+        self.mouse(page, "mouseReleased", 490, 300, button="left", buttons=0, clickCount=1)
+        (p1, r1) = self.js(page, probe)
+        self.assertGreater(math.hypot(p1[0] - p0[0], p1[1] - p0[1]), 20, "drag does not orbit")
+        self.mouse(page, "mouseWheel", 400, 280, deltaX=0, deltaY=-400)
+        (_, r2) = self.js(page, probe)
+        self.assertGreater(r2, 1.3 * r1, "the wheel does not zoom in")
+        self.mouse(page, "mousePressed", 400, 280, button="left", buttons=1, clickCount=2)
+        self.mouse(page, "mouseReleased", 400, 280, button="left", buttons=0, clickCount=2)
+        (p3, r3) = self.js(page, probe)
+        self.assertAlmostEqual(p3[0], p0[0], places=6)  # double-click resets the camera
+        self.assertAlmostEqual(p3[1], p0[1], places=6)
+        self.assertAlmostEqual(r3, r0, places=6)
+        self.assertEqual(page.errors(), [])
+
+    def test_outside_test_mode_the_canvas_fills_its_panel(self):
+        page = self.open("scene-normal", self.path("scene"), fragment="")
+        stage = self.js(page, "const r = document.getElementById('stage')"
+                        ".getBoundingClientRect(); return [r.width, r.height];")
+        canvas = self.js(page, "const r = geodesicView.canvasRect(); return [r.width, r.height];")
+        self.assertAlmostEqual(canvas[0], stage[0] - 2, delta=1)  # inside a 1 px border
+        self.assertAlmostEqual(canvas[1], stage[1] - 2, delta=1)
+        self.assertNotEqual(canvas, [800, 560])
+        self.assertEqual(page.errors(), [])
+
     def test_planar_arm_seen_from_above_with_x_to_the_right(self):
         page = self.open("planar")
         o, x, y = self.js(page, "const v = geodesicView;"
@@ -377,10 +463,6 @@ if __name__ == "__main__":
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     CLI, SERVER = sys.argv[1], sys.argv[2]
-    if CHROMIUM is None:
-        print("SKIPPED: the 3-D view's checks need Debian's chromium (apt-get install chromium; "
-              ".ci/deps.sh installs it)")
-        sys.exit(SKIP)
     import cli_e2e_test
     cli_e2e_test.CLI, cli_e2e_test.SERVER = CLI, SERVER
     started = time.monotonic()
@@ -388,3 +470,7 @@ if __name__ == "__main__":
     print("view_in_chromium_test: %.1f s" % (time.monotonic() - started))
     if not program.result.wasSuccessful():
         sys.exit(1)
+    if CHROMIUM is None:
+        print("SKIPPED: the browser checks need Debian's chromium (apt-get install chromium; "
+              ".ci/deps.sh installs it); the CLI's error checks ran and passed")
+        sys.exit(SKIP)
