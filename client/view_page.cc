@@ -284,7 +284,7 @@ bool WriteViewAndReport(const Trajectory& trajectory, const ViewAnswer& answer,
   }
   if (report) {
     out << "view written to " << path << " (" << trajectory.points.size() << " samples, "
-        << (page.size() + 512) / 1024 << " kB)\n";
+        << (page.size() + 512) / 1024 << " KiB)\n";
   }
   return true;
 }

@@ -55,7 +55,7 @@ std::string RenderViewPage(const Trajectory& trajectory, const ViewAnswer& answe
 
 /// The CLI's --view: writes RenderViewPage to path. On failure (no chain points, the file cannot
 /// be written) prints "error: ..." to err and returns false; on success, when `report`, prints
-/// "view written to PATH (N samples, K kB)" to out.
+/// "view written to PATH (N samples, K KiB)" to out.
 bool WriteViewAndReport(const Trajectory& trajectory, const ViewAnswer& answer,
                         const std::string& path, bool report, std::ostream& out, std::ostream& err);
 

@@ -737,6 +737,13 @@ class Viewer {
       const n = (this.scene.obstacles || []).length;
       rows.push(['scene', `${n} obstacle${n === 1 ? '' : 's'}, margin ${fmt(numOr(this.scene.margin, 0))} m`]);
     }
+    const g = data.geometry;
+    if (g) {
+      const spheres = (g.spheres || []).length;
+      rows.push(['collision model', `${spheres} sphere${spheres === 1 ? '' : 's'} on ` +
+        `${(g.bodies || []).length} bodies` + (g.self_collision ? ', self-collision checked' : '') +
+        (this.spheres ? '' : ' (not drawn: the samples carry no body poses)')]);
+    }
     const c = this.clearance;
     if (c) {
       const d = num(c.min_distance ?? 0);
