@@ -411,6 +411,19 @@ class View(unittest.TestCase):
         # Before the loop, the view's time never runs ahead of the wall clock.
         for wall, t in seen[:wrapped[0]]:
             self.assertLessEqual(t, wall + 0.15)
+        # At 0.25× it plays four times slower.
+        self.js(page, "const s = document.getElementById('speed'); s.value = '0.25';"
+                "s.dispatchEvent(new Event('change')); geodesicView.setTime(0);"
+                "document.getElementById('play').click();")
+        start = time.monotonic()
+        t = 0
+        while t == 0 and time.monotonic() - start < 30:
+            time.sleep(0.1)
+            t = self.js(page, "return geodesicView.time().t;")
+        wall = time.monotonic() - start
+        self.js(page, "document.getElementById('play').click();")
+        self.assertGreater(t, 0)
+        self.assertLessEqual(t, 0.25 * wall + 0.05)
 
     def mouse(self, page, kind, x, y, **extra):
         rect = page.evaluate("geodesicView.canvasRect()")

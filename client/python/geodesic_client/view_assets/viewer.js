@@ -589,7 +589,7 @@ class Viewer {
     this.layers = {};
     this.obstacles = new Map();
     this.playing = false;
-    this.speed = 1;
+    this.speed = 1;  // playing speed: 1 plays in the trajectory's own time
     this.state = { t: 0, k: 0, a: 0 };
 
     const s = this.samples;
@@ -852,10 +852,15 @@ class Viewer {
     slider.min = String(s.t[0] ?? 0);
     slider.max = String(s.t[s.n - 1] ?? 0);
     slider.addEventListener('input', () => this.setTime(Number(slider.value)));
+    const speed = document.getElementById('speed');
+    speed.addEventListener('change', () => { this.speed = Number(speed.value); });
     this.playButton = document.getElementById('play');
     this.playButton.addEventListener('click', () => this.setPlaying(!this.playing));
     document.addEventListener('keydown', (e) => {
-      if (e.target instanceof HTMLInputElement && e.target.type !== 'range') return;
+      const t = e.target;
+      if (t instanceof HTMLSelectElement || (t instanceof HTMLInputElement && t.type !== 'range')) {
+        return;  // the control's own keys
+      }
       if (e.key === ' ') {
         e.preventDefault();
         this.setPlaying(!this.playing);
