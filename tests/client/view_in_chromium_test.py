@@ -17,7 +17,8 @@ Usage: view_in_chromium_test.py GEODESIC_CLI GEODESIC_SERVER [unittest args]
   - a scene's obstacles are drawn: hiding one changes pixels inside its projected bounding box
     only, and showing it again restores the image exactly;
   - collision spheres (synthetic geometry written by the Python package's writer, with rotated
-    body frames) are drawn where p + R(q)·c projects;
+    body frames) are drawn where p + R(q)·c projects, and a clearance is summarized and marked
+    between its two points;
   - play advances time at the trajectory's own rate and loops;
   - a 401-sample Panda answer's page stays below PAGE_LIMIT bytes.
 
@@ -334,10 +335,11 @@ class View(unittest.TestCase):
                 xs, ys = changed(full, self.shot(page), threshold=0)
                 self.assertEqual(len(xs), 0, "showing %s again does not restore the image" % oid)
 
-    def test_collision_spheres_drawn_at_their_body_poses(self):
+    def test_collision_spheres_and_the_clearance_drawn(self):
         """Synthetic geometry on the Panda answer: a body at every chain point, turned by a
         rotation of its own, with one sphere whose centre (in the body frame) is the midpoint of
-        the link that starts there. Drawn right, p + R·c puts it on that midpoint."""
+        the link that starts there. Drawn right, p + R·c puts it on that midpoint. And a
+        clearance between two points near the arm: summarized and marked between them."""
         import numpy as np
         from google.protobuf import json_format
         from geodesic_client import view
@@ -364,6 +366,14 @@ class View(unittest.TestCase):
         data["geometry"] = json_format.MessageToDict(geometry, preserving_proto_field_name=True)
         # The same frames at every sample (only sample k is checked).
         data["samples"]["body_poses"] = [poses] * len(data["samples"]["t"])
+        # A clearance (as the server will report it) between two points near the arm.
+        t_min = data["samples"]["t"][k]
+        a, b = chain[k, 3], chain[k, 3] + [0.05, 0.04, -0.03]
+        data["clearance"] = {"min_distance": 0.0123, "t": t_min, "s": 0.5, "link": "b3",
+                             "sphere": 3, "obstacle_id": "shelf", "margin": 0.02,
+                             "margin_holds": False,
+                             "point": dict(zip("xyz", a.tolist())),
+                             "other_point": dict(zip("xyz", b.tolist()))}
         path = self.path("spheres")
         with open(path, "w", encoding="utf-8") as f:
             f.write(view.render_page(data))
@@ -386,6 +396,28 @@ class View(unittest.TestCase):
         for (x, y), r in circles:
             if r > 2:
                 self.assertTrue(mask[int(round(y)), int(round(x))], "no sphere at (%g, %g)" % (x, y))
+        # The minimum clearance: in the summary, and marked between its two points.
+        summary = self.js(page, "return document.getElementById('summary').textContent;")
+        self.assertIn("12.3 mm at t = %s s" % ("%g" % t_min), summary)
+        self.assertIn("b3 sphere 3 and obstacle shelf", summary)
+        self.assertIn("NOT kept", summary)
+        full = self.shot(page)
+        self.js(page, "geodesicView.setLayerVisible('clearance', false);")
+        xs, ys = changed(full, self.shot(page))
+        self.js(page, "geodesicView.setLayerVisible('clearance', true);")
+        ends = self.js(page, "const v = geodesicView; return [%s, %s].map((p) => v.project(p));"
+                       % (json.dumps(a.tolist()), json.dumps(b.tolist())))
+        self.assertGreater(len(xs), 20, "the clearance is not marked")
+        marker = self.js(page, "return geodesicView.pixelRadius(%s, 0.45 * geodesicView.armRadius);"
+                         % json.dumps(a.tolist()))
+        far = distance_to_segments(xs, ys, [(ends[0], ends[1], marker + 3.0)]) > 0
+        # ... or in its label ("min clearance 12.3 mm"), beside the first point.
+        x0, y0, x1, y1 = self.js(page, """
+            const c = geodesicView.canvasRect();
+            const r = document.querySelector('#labels span.clearance').getBoundingClientRect();
+            return [r.left - c.x - 2, r.top - c.y - 2, r.right - c.x + 2, r.bottom - c.y + 2];""")
+        far &= ~((xs >= x0) & (xs <= x1) & (ys >= y0) & (ys <= y1))
+        self.assertEqual(int(far.sum()), 0, "clearance pixels away from its two points")
         self.assertEqual(page.errors(), [])
 
     def test_play_runs_in_the_trajectorys_time_and_loops(self):
