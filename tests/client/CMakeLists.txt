@@ -3,6 +3,11 @@ add_executable(client_test_svg_figures test_svg_figures.cc)
 target_link_libraries(client_test_svg_figures PRIVATE geodesic_cli_format geodesic_warnings
                       GTest::gtest GTest::gtest_main)
 gtest_discover_tests(client_test_svg_figures TEST_PREFIX "client." DISCOVERY_TIMEOUT 60)
+# The 3-D view's page writer and scene files on their own (no server, no browser).
+add_executable(client_test_view_page test_view_page.cc)
+target_link_libraries(client_test_view_page PRIVATE geodesic_cli_view geodesic_warnings
+                      GTest::gtest GTest::gtest_main)
+gtest_discover_tests(client_test_view_page TEST_PREFIX "client." DISCOVERY_TIMEOUT 60)
 
 # End-to-end tests of the CLI against real geodesic_server processes on loopback.
 
@@ -40,6 +45,14 @@ add_test(NAME client.figures_in_chromium
          COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/figure_pixels_test.py
                  $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
 set_tests_properties(client.figures_in_chromium PROPERTIES TIMEOUT 600 LABELS client
+                     SKIP_RETURN_CODE 77)
+# The 3-D view (--view, geodesic view) made by the real CLI, driven in headless Chromium over the
+# DevTools protocol (WebGL on SwiftShader): offline, no console errors, pixels where the page's
+# projection says, the JSON equal to the CSV, obstacles, spheres, play, the page's size.
+add_test(NAME client.view_in_chromium
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/view_in_chromium_test.py
+                 $<TARGET_FILE:geodesic_cli> $<TARGET_FILE:geodesic_server>)
+set_tests_properties(client.view_in_chromium PROPERTIES TIMEOUT 600 LABELS client
                      SKIP_RETURN_CODE 77)
 # The Riemannian surface (Fig. 5): the embedding on closed-form metrics and fed by an in-process
 # server.
